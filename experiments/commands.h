@@ -1,0 +1,11 @@
+#pragma once
+// Subcommands of the `fdaqc` CLI. Each add_*_command() registers one subcommand on the app;
+// its callback does the work and throws fdaqc::Error on bad input (main() turns that into a
+// one-line message and exit code 1).
+#include <CLI/CLI.hpp>
+
+namespace fdaqc::cli {
+
+void add_plugins_command(CLI::App& app);
+
+}  // namespace fdaqc::cli

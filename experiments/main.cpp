@@ -1,0 +1,26 @@
+// fdaqc: planar morphometry with FDA-QC. `fdaqc --help` lists the subcommands.
+#include <iostream>
+
+#include "commands.h"
+#include "fdaqc/core/errors.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "fdaqc: planar morphometry by elastic boundary registration (SRVF) and quasi-conformal "
+      "interior maps (FDA-QC)"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", std::string("fdaqc ") + FDAQC_VERSION_STRING);
+  fdaqc::cli::add_plugins_command(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const fdaqc::Error& e) {
+    std::cerr << "fdaqc: error: " << e.what() << "\n";
+    return 1;
+  } catch (const std::exception& e) {
+    std::cerr << "fdaqc: internal error: " << e.what() << "\n";
+    return 2;
+  }
+  return 0;
+}

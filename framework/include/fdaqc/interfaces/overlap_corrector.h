@@ -1,0 +1,49 @@
+#pragma once
+// Interface of the overlap correctors (SPEC §5). Plugins: truncate_smooth (the paper),
+// truncate_only, none (plugins/overlap/).
+#include <vector>
+
+#include "fdaqc/core/map_result.h"
+#include "fdaqc/core/tri_mesh.h"
+#include "fdaqc/interfaces/beltrami_solver.h"
+
+namespace fdaqc {
+
+/// Dirichlet data of one map: boundary vertices → target boundary points, interior landmark
+/// vertices → target landmarks (hard constraints).
+struct MapConstraints {
+  std::vector<int> boundary_vertices;  ///< #B source vertex indices
+  Points2 boundary_targets;            ///< #B by 2
+  std::vector<int> landmark_vertices;  ///< #L source vertex indices (may be empty)
+  Points2 landmark_targets;            ///< #L by 2
+};
+
+/// The two prepared systems a corrector may need for one source mesh: hard (boundary +
+/// landmarks) and boundary-only (soft-landmark fallback). Created on first use and kept, so a
+/// pairwise run reuses them for every target of the same source.
+class LbsSystems {
+ public:
+  LbsSystems(const TriMesh& mesh, const BeltramiSolver& solver,
+             std::vector<int> boundary_vertices, std::vector<int> landmark_vertices);
+  BeltramiSystem& hard();
+  BeltramiSystem& boundary_only();
+  const TriMesh& mesh() const { return mesh_; }
+
+ private:
+  const TriMesh& mesh_;
+  const BeltramiSolver& solver_;
+  std::vector<int> boundary_;
+  std::vector<int> landmarks_;
+  std::unique_ptr<BeltramiSystem> hard_;
+  std::unique_ptr<BeltramiSystem> boundary_only_;
+};
+
+class OverlapCorrector {
+ public:
+  virtual ~OverlapCorrector() = default;
+  /// Computes the map: first the μ = 0 solve with all constraints, then the corrector's
+  /// iterations. The systems must belong to `constraints`' vertex sets. const, thread-safe.
+  virtual MapResult correct(const MapConstraints& constraints, LbsSystems& systems) const = 0;
+};
+
+}  // namespace fdaqc

@@ -1,0 +1,153 @@
+#include "fdaqc/config/yaml_fields.h"
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <limits>
+
+namespace fdaqc::config {
+
+bool Range::contains(double x) const {
+  if (min_open ? !(x > min) : !(x >= min)) return false;
+  if (max_open ? !(x < max) : !(x <= max)) return false;
+  return true;
+}
+
+std::string Range::describe() const {
+  std::ostringstream s;
+  s << (min_open ? "(" : "[") << min << ", " << max << (max_open ? ")" : "]");
+  return s.str();
+}
+
+std::string location(const YAML::Node& node, const std::string& file) {
+  if (node && node.Mark().line >= 0 && node.Mark().pos >= 0) {
+    std::ostringstream s;
+    s << file << ":" << node.Mark().line + 1 << ":" << node.Mark().column + 1;
+    return s.str();
+  }
+  return file + " (--set)";
+}
+
+void fail(const YAML::Node& node, const std::string& file, const std::string& key_path,
+          const std::string& message) {
+  throw ConfigError(location(node, file) + ": " + (key_path.empty() ? "" : key_path + ": ") +
+                    message);
+}
+
+std::string join_key(const std::string& prefix, const std::string& name) {
+  return prefix.empty() ? name : prefix + "." + name;
+}
+
+std::string join_choices(const std::vector<std::string>& choices) {
+  std::string out;
+  for (size_t i = 0; i < choices.size(); ++i) out += (i ? ", " : "") + choices[i];
+  return out.empty() ? "(none)" : out;
+}
+
+namespace {
+
+const std::string& scalar_of(const YAML::Node& node, const std::string& file,
+                             const std::string& key, const char* expected) {
+  if (!node.IsScalar()) fail(node, file, key, std::string("expected ") + expected);
+  return node.Scalar();
+}
+
+}  // namespace
+
+void read_scalar(const YAML::Node& node, const std::string& file, const std::string& key,
+                 bool& out) {
+  const std::string& s = scalar_of(node, file, key, "true or false");
+  if (s == "true" || s == "True" || s == "TRUE" || s == "yes" || s == "on") out = true;
+  else if (s == "false" || s == "False" || s == "FALSE" || s == "no" || s == "off") out = false;
+  else fail(node, file, key, "expected true or false, got '" + s + "'");
+}
+
+void read_scalar(const YAML::Node& node, const std::string& file, const std::string& key,
+                 int& out) {
+  const std::string& s = scalar_of(node, file, key, "an integer");
+  errno = 0;
+  char* end = nullptr;
+  const long v = std::strtol(s.c_str(), &end, 10);
+  if (s.empty() || *end != '\0' || errno == ERANGE || v < std::numeric_limits<int>::min() ||
+      v > std::numeric_limits<int>::max())
+    fail(node, file, key, "expected an integer, got '" + s + "'");
+  out = static_cast<int>(v);
+}
+
+void read_scalar(const YAML::Node& node, const std::string& file, const std::string& key,
+                 double& out) {
+  const std::string& s = scalar_of(node, file, key, "a number");
+  char* end = nullptr;
+  const double v = std::strtod(s.c_str(), &end);
+  if (s.empty() || *end != '\0' || !std::isfinite(v))
+    fail(node, file, key, "expected a finite number, got '" + s + "'");
+  out = v;
+}
+
+void read_scalar(const YAML::Node& node, const std::string& file, const std::string& key,
+                 std::string& out) {
+  out = scalar_of(node, file, key, "a string");
+}
+
+void read_scalar(const YAML::Node& node, const std::string& file, const std::string& key,
+                 std::vector<double>& out) {
+  if (!node.IsSequence()) fail(node, file, key, "expected a list of numbers");
+  out.clear();
+  for (size_t i = 0; i < node.size(); ++i) {
+    double v = 0;
+    read_scalar(node[i], file, key + "[" + std::to_string(i) + "]", v);
+    out.push_back(v);
+  }
+}
+
+void read_scalar(const YAML::Node& node, const std::string& file, const std::string& key,
+                 std::vector<std::string>& out) {
+  if (!node.IsSequence()) fail(node, file, key, "expected a list of strings");
+  out.clear();
+  for (size_t i = 0; i < node.size(); ++i) {
+    std::string v;
+    read_scalar(node[i], file, key + "[" + std::to_string(i) + "]", v);
+    out.push_back(v);
+  }
+}
+
+YamlReader::YamlReader(const YAML::Node& map, std::string file, std::string key_path)
+    : map_(map), file_(std::move(file)), key_path_(std::move(key_path)) {
+  if (map_ && !map_.IsNull() && !map_.IsMap()) fail(map_, file_, key_path_, "expected a map");
+}
+
+void YamlReader::choice(const char* name, std::string& value, const char*,
+                        const std::vector<std::string>& choices) {
+  seen_.insert(name);
+  if (!map_ || !map_.IsMap()) return;
+  const YAML::Node child = map_[name];
+  if (!child) return;
+  const std::string key = join_key(key_path_, name);
+  std::string v;
+  read_scalar(child, file_, key, v);
+  if (std::find(choices.begin(), choices.end(), v) == choices.end())
+    fail(child, file_, key, "'" + v + "' is not allowed; valid choices: " + join_choices(choices));
+  value = v;
+}
+
+void YamlReader::finish() const {
+  if (!map_ || !map_.IsMap()) return;
+  for (const auto& kv : map_) {
+    const std::string k = kv.first.as<std::string>();
+    if (!seen_.count(k)) {
+      std::vector<std::string> valid(seen_.begin(), seen_.end());
+      fail(kv.first, file_, join_key(key_path_, k),
+           "unknown key; valid keys here: " + join_choices(valid));
+    }
+  }
+}
+
+void RangeChecker::choice(const char* name, std::string& value, const char*,
+                          const std::vector<std::string>& choices) {
+  if (std::find(choices.begin(), choices.end(), value) == choices.end())
+    throw ConfigError(join_key(prefix_, name) + ": '" + value +
+                      "' is not allowed; valid choices: " + join_choices(choices));
+}
+
+}  // namespace fdaqc::config
