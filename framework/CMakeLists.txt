@@ -8,3 +8,10 @@ target_link_libraries(fdaqc_framework
   PRIVATE OpenMeshCore fdaqc_cholmod fdaqc_opencv PkgConfig::CAIRO PkgConfig::PNG PkgConfig::FFTW)
 target_compile_definitions(fdaqc_framework PRIVATE
   FDAQC_VERSION="${PROJECT_VERSION}" FDAQC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+execute_process(COMMAND git rev-parse --short HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+  OUTPUT_VARIABLE FDAQC_GIT_REVISION OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT FDAQC_GIT_REVISION)
+  set(FDAQC_GIT_REVISION "unknown")
+endif()
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/pipeline/run_folder.cpp PROPERTIES
+  COMPILE_DEFINITIONS "FDAQC_GIT_REVISION=\"${FDAQC_GIT_REVISION}\"")

@@ -112,6 +112,48 @@ void read_scalar(const YAML::Node& node, const std::string& file, const std::str
   }
 }
 
+void read_scalar(const YAML::Node& node, const std::string& file, const std::string& key,
+                 PluginSlot& out) {
+  if (node.IsScalar()) {  // shorthand: `registrar: full_dp`
+    out.type = node.Scalar();
+    out.params = YAML::Node();
+  } else if (node.IsMap()) {
+    for (const auto& kv : node) {
+      const std::string k = kv.first.as<std::string>();
+      if (k != "type" && k != "params")
+        fail(kv.first, file, join_key(key, k), "unknown key; valid keys here: type, params");
+    }
+    if (!node["type"]) fail(node, file, key, "missing 'type' (the plugin name)");
+    read_scalar(node["type"], file, join_key(key, "type"), out.type);
+    out.params = node["params"] ? YAML::Clone(node["params"]) : YAML::Node();
+    if (out.params && !out.params.IsNull() && !out.params.IsMap())
+      fail(node["params"], file, join_key(key, "params"), "expected a map of options");
+  } else {
+    fail(node, file, key, "expected {type: NAME, params: {...}}");
+  }
+  out.node = node;
+  out.key_path = key;
+}
+
+void read_scalar(const YAML::Node& node, const std::string& file, const std::string& key,
+                 std::vector<PluginSlot>& out) {
+  if (!node.IsSequence()) fail(node, file, key, "expected a list of {type: NAME, params: {...}}");
+  out.clear();
+  for (size_t i = 0; i < node.size(); ++i) {
+    PluginSlot slot;
+    read_scalar(node[i], file, key + "[" + std::to_string(i) + "]", slot);
+    out.push_back(slot);
+  }
+}
+
+YAML::Node slot_to_yaml(const PluginSlot& slot) {
+  YAML::Node n(YAML::NodeType::Map);
+  n["type"] = slot.type;
+  n["params"] = slot.params && !slot.params.IsNull() ? YAML::Clone(slot.params)
+                                                     : YAML::Node(YAML::NodeType::Map);
+  return n;
+}
+
 YamlReader::YamlReader(const YAML::Node& map, std::string file, std::string key_path)
     : map_(map), file_(std::move(file)), key_path_(std::move(key_path)) {
   if (map_ && !map_.IsNull() && !map_.IsMap()) fail(map_, file_, key_path_, "expected a map");

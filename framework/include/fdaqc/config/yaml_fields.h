@@ -11,6 +11,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "fdaqc/config/fields.h"
+#include "fdaqc/config/plugin_slot.h"
 #include "fdaqc/core/errors.h"
 
 namespace fdaqc::config {
@@ -36,6 +37,12 @@ void read_scalar(const YAML::Node& node, const std::string& file, const std::str
                  std::vector<double>& out);
 void read_scalar(const YAML::Node& node, const std::string& file, const std::string& key,
                  std::vector<std::string>& out);
+/// A plugin slot `{type: NAME, params: {...}}` (params kept raw for the registry to read).
+void read_scalar(const YAML::Node& node, const std::string& file, const std::string& key,
+                 PluginSlot& out);
+void read_scalar(const YAML::Node& node, const std::string& file, const std::string& key,
+                 std::vector<PluginSlot>& out);
+YAML::Node slot_to_yaml(const PluginSlot& slot);
 
 template <class T>
 struct HasVisit {
@@ -63,13 +70,20 @@ std::string type_name() {
   else if constexpr (std::is_same_v<T, std::string>) return "string";
   else if constexpr (std::is_same_v<T, std::vector<double>>) return "list<double>";
   else if constexpr (std::is_same_v<T, std::vector<std::string>>) return "list<string>";
+  else if constexpr (std::is_same_v<T, PluginSlot>) return "plugin";
+  else if constexpr (std::is_same_v<T, std::vector<PluginSlot>>) return "list<plugin>";
   else return "map";
 }
 
 template <class T>
 YAML::Node to_yaml(const T& value) {
   YAML::Node n;
-  if constexpr (std::is_same_v<T, std::vector<double>> ||
+  if constexpr (std::is_same_v<T, PluginSlot>) {
+    n = slot_to_yaml(value);
+  } else if constexpr (std::is_same_v<T, std::vector<PluginSlot>>) {
+    n = YAML::Node(YAML::NodeType::Sequence);
+    for (const auto& x : value) n.push_back(slot_to_yaml(x));
+  } else if constexpr (std::is_same_v<T, std::vector<double>> ||
                 std::is_same_v<T, std::vector<std::string>>) {
     n = YAML::Node(YAML::NodeType::Sequence);
     for (const auto& x : value) n.push_back(x);

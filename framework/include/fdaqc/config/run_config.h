@@ -1,0 +1,94 @@
+#pragma once
+// The run configuration: one YAML file picks a plugin per slot (`{type: NAME, params: {...}}`)
+// and sets the task's options. Reading is strict (unknown keys, wrong types, out-of-range values
+// and unknown plugins are ConfigErrors with file:line:col and key path); `--set a.b=v` overrides
+// any key; the resolved config (every default filled in) reproduces the run when fed back.
+#include <string>
+#include <vector>
+
+#include <yaml-cpp/yaml.h>
+
+#include "fdaqc/config/fields.h"
+#include "fdaqc/config/plugin_slot.h"
+
+namespace fdaqc {
+
+/// Which collection to load and how to prepare its outlines.
+struct DatasetOptions {
+  std::string manifest;       ///< manifest CSV (id,outline,landmarks,label); relative to the config
+  int n_samples = 200;        ///< boundary samples per outline after arc-length resampling
+  bool use_landmarks = true;  ///< use interior landmarks as hard constraints when present
+
+  template <class V>
+  void visit(V& v) {
+    v.field("manifest", manifest,
+            "dataset manifest CSV (id,outline,landmarks,label); relative to the config file");
+    v.field("n_samples", n_samples, "boundary samples per outline (arc-length resampling)",
+            config::Range{16, 20000});
+    v.field("use_landmarks", use_landmarks,
+            "use interior landmarks as hard constraints of the QC map when present");
+  }
+};
+
+/// Options of the `inspect` task.
+struct InspectOptions {
+  bool figures = true;  ///< one figure per specimen (outline, samples, numbered landmarks)
+  template <class V>
+  void visit(V& v) {
+    v.field("figures", figures, "write one figure per specimen");
+  }
+};
+
+struct RunConfig {
+  std::string task = "inspect";  ///< inspect | map | morph | analyze
+  DatasetOptions dataset;
+  InspectOptions inspect;
+  config::PluginSlot registrar{"shift_sparse_dp", {}, {}, "registrar"};
+  config::PluginSlot mesher{"distmesh", {}, {}, "mesher"};
+  config::PluginSlot beltrami_solver{"lbs_cholmod", {}, {}, "beltrami_solver"};
+  config::PluginSlot overlap_corrector{"truncate_smooth", {}, {}, "overlap_corrector"};
+  std::vector<config::PluginSlot> metrics;
+  config::PluginSlot clusterer{"gen_communities", {}, {}, "clusterer"};
+  int threads = 0;  ///< worker threads; 0 = all cores
+  int seed = 1;     ///< seed for every random choice of the run
+
+  template <class V>
+  void visit(V& v) {
+    v.choice("task", task, "what the run does", {"inspect", "map", "morph", "analyze"});
+    v.field("dataset", dataset, "the collection to load");
+    v.field("inspect", inspect, "options of the inspect task");
+    v.field("registrar", registrar, "boundary registrar plugin (fdaqc plugins)");
+    v.field("mesher", mesher, "mesher plugin");
+    v.field("beltrami_solver", beltrami_solver, "Linear Beltrami Solver plugin");
+    v.field("overlap_corrector", overlap_corrector, "overlap corrector plugin");
+    v.field("metrics", metrics, "extra pairwise metric plugins (d_FDA and d_QC are always on)");
+    v.field("clusterer", clusterer, "clusterer plugin");
+    v.field("threads", threads, "worker threads (0 = all cores)", config::Range{0, 1024});
+    v.field("seed", seed, "seed of every random choice", config::Range{0, 2147483647});
+  }
+};
+
+/// A config as loaded: the typed struct, the file it came from and its folder (base of the
+/// relative paths in it).
+struct LoadedConfig {
+  RunConfig config;
+  std::string file;       ///< path as given ("<defaults>" if none)
+  std::string base_dir;   ///< folder relative paths are resolved against
+};
+
+/// Applies one `key.path=value` override to a YAML tree (value parsed as YAML). Throws
+/// ConfigError for a malformed override.
+void apply_override(YAML::Node& root, const std::string& assignment);
+
+/// Reads and strictly checks a config file, applying `overrides` first. Throws IOError if the
+/// file cannot be read, ConfigError for any problem in it (with file:line:col and key path).
+LoadedConfig load_run_config(const std::string& path, const std::vector<std::string>& overrides);
+/// The same from YAML text (tests, defaults); `file` names it in error messages.
+LoadedConfig parse_run_config(const std::string& yaml_text, const std::string& file,
+                              const std::string& base_dir,
+                              const std::vector<std::string>& overrides);
+
+/// Makes a config-relative path absolute (unchanged if already absolute or empty).
+std::string resolve_path(const LoadedConfig& loaded, const std::string& path);
+
+}  // namespace fdaqc

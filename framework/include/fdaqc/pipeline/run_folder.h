@@ -1,0 +1,57 @@
+#pragma once
+// One folder per run (SPEC §8): the resolved configuration, a provenance record, a log, and
+// the results, every file written atomically.
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include <yaml-cpp/yaml.h>
+
+namespace fdaqc {
+
+/// What produced a run: filled by the CLI, written as provenance.json.
+struct Provenance {
+  std::vector<std::string> command_line;
+  int seed = 0;
+  int threads = 0;
+  std::vector<std::pair<std::string, std::string>> extra_dependencies;  ///< e.g. Ceres
+};
+
+class RunFolder {
+ public:
+  /// Creates (or re-opens, for --resume) the folder `dir`. Throws IOError naming it if it
+  /// cannot be created.
+  explicit RunFolder(std::filesystem::path dir);
+
+  const std::filesystem::path& path() const { return dir_; }
+  /// Path of a result file inside the run folder (parents created).
+  std::filesystem::path file(const std::string& relative) const;
+
+  /// Writes `config.resolved.yaml` (the config with every default filled in).
+  void write_resolved_config(const YAML::Node& resolved) const;
+  /// Writes provenance.json with start time now; finish() rewrites it with the end time.
+  void start(const Provenance& provenance);
+  void finish(const std::string& status);
+
+  /// Appends a time-stamped line to run.log. Thread-safe.
+  void log(const std::string& line);
+
+ private:
+  void write_provenance(const std::string& status) const;
+  std::filesystem::path dir_;
+  Provenance provenance_;
+  std::string start_time_;
+  std::string end_time_;
+  std::mutex log_mutex_;
+  std::ofstream log_;
+};
+
+/// "2026-12-13T02:10:06Z".
+std::string utc_timestamp();
+/// Versions of the libraries the framework links (Eigen, yaml-cpp, CHOLMOD, OpenCV, Cairo, ...).
+std::vector<std::pair<std::string, std::string>> framework_dependency_versions();
+
+}  // namespace fdaqc

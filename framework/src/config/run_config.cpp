@@ -1,0 +1,96 @@
+#include "fdaqc/config/run_config.h"
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "fdaqc/config/yaml_fields.h"
+#include "fdaqc/core/errors.h"
+
+namespace fdaqc {
+
+void apply_override(YAML::Node& root, const std::string& assignment) {
+  const auto eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw ConfigError("--set '" + assignment + "': expected key.path=value");
+  const std::string path = assignment.substr(0, eq);
+  const std::string text = assignment.substr(eq + 1);
+  YAML::Node value;
+  try {
+    value = YAML::Load(text);
+    // A plain scalar is rebuilt without a source mark so that errors say "(--set)".
+    if (value.IsScalar()) value = YAML::Node(value.Scalar());
+  } catch (const YAML::Exception& e) {
+    throw ConfigError("--set '" + assignment + "': value is not valid YAML (" + e.msg + ")");
+  }
+  std::vector<std::string> parts;
+  std::stringstream ss(path);
+  for (std::string part; std::getline(ss, part, '.');) {
+    if (part.empty()) throw ConfigError("--set '" + assignment + "': empty key in path");
+    parts.push_back(part);
+  }
+  if (!root || !root.IsMap()) root = YAML::Node(YAML::NodeType::Map);
+  YAML::Node cur = root;
+  for (size_t i = 0; i + 1 < parts.size(); ++i) {
+    YAML::Node next;
+    if (cur.IsSequence()) {
+      size_t index = 0;
+      try {
+        index = std::stoul(parts[i]);
+      } catch (...) {
+        throw ConfigError("--set '" + assignment + "': '" + parts[i] +
+                          "' must be a list index here");
+      }
+      if (index >= cur.size())
+        throw ConfigError("--set '" + assignment + "': list index " + parts[i] + " out of range");
+      next = cur[index];
+    } else {
+      if (!cur[parts[i]] || cur[parts[i]].IsNull() || cur[parts[i]].IsScalar())
+        cur[parts[i]] = YAML::Node(YAML::NodeType::Map);
+      next = cur[parts[i]];
+    }
+    cur.reset(next);
+  }
+  cur[parts.back()] = value;
+}
+
+LoadedConfig parse_run_config(const std::string& yaml_text, const std::string& file,
+                              const std::string& base_dir,
+                              const std::vector<std::string>& overrides) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::ParserException& e) {
+    std::ostringstream s;
+    s << file << ":" << e.mark.line + 1 << ":" << e.mark.column + 1 << ": invalid YAML: " << e.msg;
+    throw ConfigError(s.str());
+  }
+  if (root && !root.IsNull() && !root.IsMap())
+    throw ConfigError(file + ": the top level of a run config must be a map");
+  for (const auto& o : overrides) apply_override(root, o);
+  LoadedConfig loaded;
+  loaded.file = file;
+  loaded.base_dir = base_dir;
+  loaded.config = config::read_options<RunConfig>(root, file, "");
+  return loaded;
+}
+
+LoadedConfig load_run_config(const std::string& path, const std::vector<std::string>& overrides) {
+  std::ifstream in(path);
+  if (!in) throw IOError(path + ": cannot read the config file");
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  const std::filesystem::path p(path);
+  const std::string base =
+      std::filesystem::absolute(p).parent_path().lexically_normal().string();
+  return parse_run_config(buffer.str(), path, base, overrides);
+}
+
+std::string resolve_path(const LoadedConfig& loaded, const std::string& path) {
+  if (path.empty()) return path;
+  std::filesystem::path p(path);
+  if (p.is_absolute()) return path;
+  return (std::filesystem::path(loaded.base_dir) / p).lexically_normal().string();
+}
+
+}  // namespace fdaqc

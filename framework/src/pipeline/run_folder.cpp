@@ -1,0 +1,110 @@
+#include "fdaqc/pipeline/run_folder.h"
+
+#include <cairo.h>
+#include <cholmod.h>
+#include <fftw3.h>
+#include <png.h>
+
+#include <Eigen/Core>
+#include <ctime>
+#include <nlohmann/json.hpp>
+#include <opencv2/core/version.hpp>
+#include <thread>
+
+#include "fdaqc/core/atomic_file.h"
+#include "fdaqc/core/errors.h"
+
+#ifndef FDAQC_GIT_REVISION
+#define FDAQC_GIT_REVISION "unknown"
+#endif
+
+namespace fdaqc {
+
+std::string utc_timestamp() {
+  const std::time_t now = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&now, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+std::vector<std::pair<std::string, std::string>> framework_dependency_versions() {
+  auto v3 = [](int a, int b, int c) {
+    return std::to_string(a) + "." + std::to_string(b) + "." + std::to_string(c);
+  };
+  return {
+      {"eigen", v3(EIGEN_WORLD_VERSION, EIGEN_MAJOR_VERSION, EIGEN_MINOR_VERSION)},
+      {"cholmod", v3(CHOLMOD_MAIN_VERSION, CHOLMOD_SUB_VERSION, CHOLMOD_SUBSUB_VERSION)},
+      {"opencv", CV_VERSION},
+      {"cairo", cairo_version_string()},
+      {"libpng", png_get_libpng_ver(nullptr)},
+      {"fftw", fftw_version},
+  };
+}
+
+RunFolder::RunFolder(std::filesystem::path dir) : dir_(std::move(dir)) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir_, ec);
+  if (ec || !std::filesystem::is_directory(dir_))
+    throw IOError(dir_.string() + ": cannot create the run folder (" + ec.message() + ")");
+  log_.open(dir_ / "run.log", std::ios::app);
+  if (!log_) throw IOError((dir_ / "run.log").string() + ": cannot open the log");
+}
+
+std::filesystem::path RunFolder::file(const std::string& relative) const {
+  std::filesystem::path p = dir_ / relative;
+  std::error_code ec;
+  std::filesystem::create_directories(p.parent_path(), ec);
+  return p;
+}
+
+void RunFolder::write_resolved_config(const YAML::Node& resolved) const {
+  YAML::Emitter e;
+  e << resolved;
+  write_file_atomic(dir_ / "config.resolved.yaml",
+                    "# Resolved fdaqc config: every default filled in. Feed it back with\n"
+                    "#   fdaqc run config.resolved.yaml\n"
+                    "# to reproduce this run.\n" +
+                        std::string(e.c_str()) + "\n");
+}
+
+void RunFolder::start(const Provenance& provenance) {
+  provenance_ = provenance;
+  start_time_ = utc_timestamp();
+  write_provenance("running");
+  log("run started");
+}
+
+void RunFolder::finish(const std::string& status) {
+  end_time_ = utc_timestamp();
+  write_provenance(status);
+  log("run finished: " + status);
+}
+
+void RunFolder::log(const std::string& line) {
+  std::lock_guard<std::mutex> lock(log_mutex_);
+  log_ << utc_timestamp() << " " << line << "\n";
+  log_.flush();
+}
+
+void RunFolder::write_provenance(const std::string& status) const {
+  nlohmann::json j;
+  j["fdaqc_version"] = FDAQC_VERSION;
+  j["git_revision"] = FDAQC_GIT_REVISION;
+  j["compiler"] = std::string("g++ ") + __VERSION__;
+  nlohmann::json deps = nlohmann::json::object();
+  for (const auto& [k, v] : framework_dependency_versions()) deps[k] = v;
+  for (const auto& [k, v] : provenance_.extra_dependencies) deps[k] = v;
+  j["dependencies"] = deps;
+  j["command_line"] = provenance_.command_line;
+  j["seed"] = provenance_.seed;
+  j["threads"] = provenance_.threads;
+  j["hardware_threads"] = std::thread::hardware_concurrency();
+  j["start_time"] = start_time_;
+  j["end_time"] = end_time_;
+  j["status"] = status;
+  write_file_atomic(dir_ / "provenance.json", j.dump(2) + "\n");
+}
+
+}  // namespace fdaqc

@@ -1,0 +1,16 @@
+#!/usr/bin/env bash
+# The README's test command: installs the dependencies, builds fdaqc in the Release and the
+# AddressSanitizer+UBSan configurations, and runs the whole test suite in both.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/install-deps.sh
+jobs=$(nproc 2>/dev/null || echo 2)
+bash scripts/build.sh release
+echo "== tests (Release)"
+ctest --test-dir build/release --output-on-failure -j "$jobs"
+if [ "${FDAQC_SKIP_ASAN:-0}" != "1" ]; then
+  bash scripts/build.sh asan
+  echo "== tests (ASan + UBSan)"
+  ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+    ctest --test-dir build/asan --output-on-failure -j "$jobs"
+fi
