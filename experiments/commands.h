@@ -7,5 +7,7 @@
 namespace fdaqc::cli {
 
 void add_plugins_command(CLI::App& app);
+void add_run_command(CLI::App& app);
+void add_inspect_command(CLI::App& app);
 
 }  // namespace fdaqc::cli

@@ -3,13 +3,17 @@
 
 #include "commands.h"
 #include "fdaqc/core/errors.h"
+#include "run_support.h"
 
 int main(int argc, char** argv) {
+  for (int i = 0; i < argc; ++i) fdaqc::cli::command_line().push_back(argv[i]);
   CLI::App app{
       "fdaqc: planar morphometry by elastic boundary registration (SRVF) and quasi-conformal "
       "interior maps (FDA-QC)"};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("fdaqc ") + FDAQC_VERSION_STRING);
+  fdaqc::cli::add_run_command(app);
+  fdaqc::cli::add_inspect_command(app);
   fdaqc::cli::add_plugins_command(app);
   try {
     app.parse(argc, argv);

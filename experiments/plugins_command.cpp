@@ -24,8 +24,11 @@ void add_plugins_command(CLI::App& app) {
         nlohmann::json options = nlohmann::json::array();
         if (!json) std::cout << "  " << name << "  -  " << e.summary << "\n";
         for (const auto& o : e.options) {
-          options.push_back({{"name", o.name}, {"type", o.type}, {"default", o.default_value},
-                             {"allowed", o.allowed}, {"doc", o.doc}});
+          options.push_back({{"name", o.name},
+                             {"type", o.type},
+                             {"default", o.default_value},
+                             {"allowed", o.allowed},
+                             {"doc", o.doc}});
           if (!json)
             std::cout << "      " << o.name << " (" << o.type << ", default " << o.default_value
                       << (o.allowed.empty() ? "" : ", " + o.allowed) << "): " << o.doc << "\n";

@@ -2,21 +2,58 @@
 
 // Plugin headers, one per plugin.
 // (registrars)
+#include "plugins/registrars/ceres_continuous.h"
+#include "plugins/registrars/full_dp.h"
+#include "plugins/registrars/shift_sparse_dp.h"
 // (meshers)
+#include "plugins/meshers/distmesh.h"
+#ifdef FDAQC_HAVE_CGAL
+#include "plugins/meshers/cgal_delaunay.h"
+#endif
 // (beltrami solvers)
+#include "plugins/beltrami/lbs_cholmod.h"
+#include "plugins/beltrami/lbs_iterative.h"
 // (overlap correctors)
+#include "plugins/overlap/no_correction.h"
+#include "plugins/overlap/truncate_only.h"
+#include "plugins/overlap/truncate_smooth.h"
 // (metrics)
+#include "plugins/metrics/basic_metrics.h"
 // (clusterers)
+#include "plugins/clusterers/gen_communities.h"
+#include "plugins/clusterers/spectral.h"
 
 namespace fdaqc {
 
 void register_builtin(Registries& r) {
   // Registrars (SPEC §3.5).
+  r.registrars.add<CeresContinuousRegistrar>("ceres_continuous", "DP result refined by L-BFGS on the exact inner product (theta, shift, warp)");
+  r.registrars.add<FullDpRegistrar>("full_dp", "DP at every seed + rotation refit (reference)");
+  r.registrars.add<ShiftSparseDpRegistrar>("shift_sparse_dp", "rigid + sparse seeds + seed hill-climbing with strip DPs");
   // Meshers (SPEC §4).
+#ifdef FDAQC_HAVE_CGAL
+  r.meshers.add<DistMesh>("distmesh", "Persson-Strang DistMesh, fixed outline and landmarks (paper)");
+  r.meshers.add<CgalDelaunay>("cgal_delaunay", "CGAL Mesh_2 Delaunay refinement + Lloyd, outline kept");
+#endif
   // Beltrami solvers (SPEC §5).
+  r.beltrami_solvers.add<LbsCholmod>("lbs_cholmod", "direct LBS, CHOLMOD LDL^T/LL^T, analysis cached");
+  r.beltrami_solvers.add<LbsIterative>("lbs_iterative", "LBS by preconditioned CG, warm-started");
   // Overlap correctors (SPEC §5).
+  r.overlap_correctors.add<TruncateSmooth>("truncate_smooth", "paper: truncate |mu|>=1, mean-|mu| smoothing, soft fallback");
+  r.overlap_correctors.add<TruncateOnly>("truncate_only", "ablation: truncation without smoothing");
+  r.overlap_correctors.add<NoCorrection>("none", "ablation: mu = 0 map, overlaps reported");
   // Metrics (SPEC §7).
+  r.metrics.add<DFdaMetric>("d_fda", "elastic SRVF boundary distance of the registration");
+  r.metrics.add<DQcMetric>("d_qc", "mean |mu| over the faces of the source mesh");
+  r.metrics.add<TeichmullerSupMetric>("teichmuller_sup", "1/2 log K with K from sup |mu|");
+  r.metrics.add<TeichmullerMeanMetric>("teichmuller_mean", "1/2 log K with K from mean |mu|");
+  r.metrics.add<LandmarkResidualMetric>("landmark_residual",
+                                        "max or mean landmark residual of the map");
   // Clusterers (SPEC §7).
+  r.clusterers.add<GenCommunitiesClusterer>(
+      "gen_communities", "kernel + adaptive thresholding + generalized Erdos number communities");
+  r.clusterers.add<SpectralClusterer>("spectral",
+                                      "kernel + Ng-Jordan-Weiss spectral clustering, fixed k");
   (void)r;
 }
 

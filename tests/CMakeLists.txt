@@ -2,6 +2,7 @@
 # plugin of a family through the same checks, e2e tests run the CLI on shipped data.
 file(GLOB_RECURSE FDAQC_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(fdaqc_tests ${FDAQC_TEST_SOURCES})
+target_include_directories(fdaqc_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(fdaqc_tests PRIVATE fdaqc_plugins Catch2::Catch2)
 target_compile_definitions(fdaqc_tests PRIVATE
   FDAQC_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FDAQC_CLI="$<TARGET_FILE:fdaqc>")

@@ -81,8 +81,7 @@ LoadedConfig load_run_config(const std::string& path, const std::vector<std::str
   std::stringstream buffer;
   buffer << in.rdbuf();
   const std::filesystem::path p(path);
-  const std::string base =
-      std::filesystem::absolute(p).parent_path().lexically_normal().string();
+  const std::string base = std::filesystem::absolute(p).parent_path().lexically_normal().string();
   return parse_run_config(buffer.str(), path, base, overrides);
 }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <charconv>
 #include <cmath>
 #include <cstdlib>
 #include <limits>
@@ -14,10 +15,15 @@ bool Range::contains(double x) const {
   return true;
 }
 
+std::string shortest_double(double value) {
+  char buf[64];
+  const auto res = std::to_chars(buf, buf + sizeof buf, value);
+  return std::string(buf, res.ptr);
+}
+
 std::string Range::describe() const {
-  std::ostringstream s;
-  s << (min_open ? "(" : "[") << min << ", " << max << (max_open ? ")" : "]");
-  return s.str();
+  return std::string(min_open ? "(" : "[") + shortest_double(min) + ", " + shortest_double(max) +
+         (max_open ? ")" : "]");
 }
 
 std::string location(const YAML::Node& node, const std::string& file) {
@@ -58,9 +64,12 @@ const std::string& scalar_of(const YAML::Node& node, const std::string& file,
 void read_scalar(const YAML::Node& node, const std::string& file, const std::string& key,
                  bool& out) {
   const std::string& s = scalar_of(node, file, key, "true or false");
-  if (s == "true" || s == "True" || s == "TRUE" || s == "yes" || s == "on") out = true;
-  else if (s == "false" || s == "False" || s == "FALSE" || s == "no" || s == "off") out = false;
-  else fail(node, file, key, "expected true or false, got '" + s + "'");
+  if (s == "true" || s == "True" || s == "TRUE" || s == "yes" || s == "on")
+    out = true;
+  else if (s == "false" || s == "False" || s == "FALSE" || s == "no" || s == "off")
+    out = false;
+  else
+    fail(node, file, key, "expected true or false, got '" + s + "'");
 }
 
 void read_scalar(const YAML::Node& node, const std::string& file, const std::string& key,

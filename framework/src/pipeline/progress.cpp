@@ -18,7 +18,8 @@ ProgressReporter::ProgressReporter(std::string label, long total, std::FILE* out
 std::string ProgressReporter::format_line(const std::string& label, long done, long total,
                                           double elapsed) {
   std::ostringstream s;
-  const double pct = total > 0 ? 100.0 * static_cast<double>(done) / static_cast<double>(total) : 100.0;
+  const double pct =
+      total > 0 ? 100.0 * static_cast<double>(done) / static_cast<double>(total) : 100.0;
   const double rate = elapsed > 0 ? static_cast<double>(done) / elapsed : 0.0;
   s << label << ": " << done << "/" << total << " (" << static_cast<int>(std::floor(pct)) << "%)";
   s.precision(3);

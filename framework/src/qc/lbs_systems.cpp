@@ -24,4 +24,12 @@ BeltramiSystem& LbsSystems::boundary_only() {
   return *boundary_only_;
 }
 
+const FaceGradients& LbsSystems::gradients() {
+  if (!have_gradients_) {
+    gradients_ = p1_gradients(mesh_.vertices, mesh_.faces);
+    have_gradients_ = true;
+  }
+  return gradients_;
+}
+
 }  // namespace fdaqc

@@ -65,7 +65,8 @@ TEST_CASE("options read strictly with defaults", "[config]") {
   const ToyOptions d = read("{}");
   CHECK(d.neighbourhood == 7);
   CHECK(d.refit);
-  const ToyOptions o = read("neighbourhood: 4\nrefit: false\nmode: supernodal\ninner: {tolerance: 0.5}");
+  const ToyOptions o =
+      read("neighbourhood: 4\nrefit: false\nmode: supernodal\ninner: {tolerance: 0.5}");
   CHECK(o.neighbourhood == 4);
   CHECK_FALSE(o.refit);
   CHECK(o.mode == "supernodal");
@@ -100,8 +101,8 @@ TEST_CASE("write then read reproduces the options exactly", "[config]") {
   o.inner.tolerance = 0.123456789012345678;
   o.weights = {0.1, 1e-300};
   const YAML::Node written = fdaqc::config::write_options(o);
-  const ToyOptions back = fdaqc::config::read_options<ToyOptions>(
-      YAML::Load(YAML::Dump(written)), "resolved.yaml", "");
+  const ToyOptions back =
+      fdaqc::config::read_options<ToyOptions>(YAML::Load(YAML::Dump(written)), "resolved.yaml", "");
   CHECK(back.neighbourhood == 10);
   CHECK(back.mode == "simplicial");
   CHECK(back.inner.tolerance == o.inner.tolerance);
@@ -124,7 +125,8 @@ TEST_CASE("registry creates plugins and rejects unknown names with the choices",
   CHECK_THROWS_AS(registry.add<ToyPlugin>("toy", "again"), fdaqc::ConfigError);
   CHECK(registry.create("toy")->value() == 7);
   YAML::Node resolved;
-  CHECK(registry.create("toy", YAML::Load("neighbourhood: 3"), "f.yaml", "", &resolved)->value() == 3);
+  CHECK(registry.create("toy", YAML::Load("neighbourhood: 3"), "f.yaml", "", &resolved)->value() ==
+        3);
   CHECK(resolved["refit"].as<bool>());
   CHECK_THROWS_WITH(registry.create("nope"),
                     Catch::Matchers::Contains("unknown registrar 'nope'") &&
@@ -141,9 +143,9 @@ TEST_CASE("registry creates plugins and rejects unknown names with the choices",
 TEST_CASE("run config: --set overrides and strict top level", "[config]") {
   using Catch::Matchers::Contains;
   const std::string text = "task: analyze\ndataset:\n  manifest: m.csv\n  n_samples: 100\n";
-  auto loaded = fdaqc::parse_run_config(text, "run.yaml", "/base",
-                                        {"dataset.n_samples=300", "registrar.type=full_dp",
-                                         "registrar.params.neighbourhood=4"});
+  auto loaded = fdaqc::parse_run_config(
+      text, "run.yaml", "/base",
+      {"dataset.n_samples=300", "registrar.type=full_dp", "registrar.params.neighbourhood=4"});
   CHECK(loaded.config.task == "analyze");
   CHECK(loaded.config.dataset.n_samples == 300);
   CHECK(loaded.config.registrar.type == "full_dp");
@@ -153,8 +155,9 @@ TEST_CASE("run config: --set overrides and strict top level", "[config]") {
                     Contains("run.yaml:1:7") && Contains("task") && Contains("analyze"));
   CHECK_THROWS_WITH(fdaqc::parse_run_config("dataset: {n_sample: 3}\n", "run.yaml", "/", {}),
                     Contains("dataset.n_sample") && Contains("unknown key"));
-  CHECK_THROWS_WITH(fdaqc::parse_run_config("", "run.yaml", "/", {"dataset.n_samples=8"}),
-                    Contains("(--set)") && Contains("dataset.n_samples") && Contains("[16, 20000]"));
+  CHECK_THROWS_WITH(
+      fdaqc::parse_run_config("", "run.yaml", "/", {"dataset.n_samples=8"}),
+      Contains("(--set)") && Contains("dataset.n_samples") && Contains("[16, 20000]"));
   CHECK_THROWS_WITH(fdaqc::parse_run_config("", "run.yaml", "/", {"novalue"}),
                     Contains("expected key.path=value"));
   CHECK_THROWS_WITH(fdaqc::parse_run_config("a: [1,\n", "bad.yaml", "/", {}),

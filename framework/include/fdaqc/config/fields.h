@@ -32,8 +32,8 @@ struct Range {
 
 /// Help text of one field, produced from the same visit() that reads YAML.
 struct FieldDoc {
-  std::string name;           ///< dotted for nested fields
-  std::string type;           ///< "int", "double", "bool", "string", "list<double>", ...
+  std::string name;  ///< dotted for nested fields
+  std::string type;  ///< "int", "double", "bool", "string", "list<double>", ...
   std::string doc;
   std::string default_value;  ///< as YAML would spell it
   std::string allowed;        ///< range or choices, empty if unconstrained

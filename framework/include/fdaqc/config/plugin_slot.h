@@ -8,9 +8,9 @@
 namespace fdaqc::config {
 
 struct PluginSlot {
-  std::string type;    ///< plugin name in its family's registry
-  YAML::Node params;   ///< raw params map (may be null = all defaults)
-  YAML::Node node;     ///< the slot's own node, for error locations
+  std::string type;   ///< plugin name in its family's registry
+  YAML::Node params;  ///< raw params map (may be null = all defaults)
+  YAML::Node node;    ///< the slot's own node, for error locations
   std::string key_path;
 };
 

@@ -10,14 +10,16 @@
 
 #include "fdaqc/config/fields.h"
 #include "fdaqc/config/plugin_slot.h"
+#include "fdaqc/io/dataset.h"
 
 namespace fdaqc {
 
 /// Which collection to load and how to prepare its outlines.
-struct DatasetOptions {
+struct DatasetConfig {
   std::string manifest;       ///< manifest CSV (id,outline,landmarks,label); relative to the config
   int n_samples = 200;        ///< boundary samples per outline after arc-length resampling
   bool use_landmarks = true;  ///< use interior landmarks as hard constraints when present
+  io::DatasetOptions loading;  ///< how outlines and landmarks are read (image threshold, TPS, ...)
 
   template <class V>
   void visit(V& v) {
@@ -27,6 +29,7 @@ struct DatasetOptions {
             config::Range{16, 20000});
     v.field("use_landmarks", use_landmarks,
             "use interior landmarks as hard constraints of the QC map when present");
+    v.field("loading", loading, "how outlines and landmarks are read");
   }
 };
 
@@ -41,7 +44,7 @@ struct InspectOptions {
 
 struct RunConfig {
   std::string task = "inspect";  ///< inspect | map | morph | analyze
-  DatasetOptions dataset;
+  DatasetConfig dataset;
   InspectOptions inspect;
   config::PluginSlot registrar{"shift_sparse_dp", {}, {}, "registrar"};
   config::PluginSlot mesher{"distmesh", {}, {}, "mesher"};
@@ -72,8 +75,8 @@ struct RunConfig {
 /// relative paths in it).
 struct LoadedConfig {
   RunConfig config;
-  std::string file;       ///< path as given ("<defaults>" if none)
-  std::string base_dir;   ///< folder relative paths are resolved against
+  std::string file;      ///< path as given ("<defaults>" if none)
+  std::string base_dir;  ///< folder relative paths are resolved against
 };
 
 /// Applies one `key.path=value` override to a YAML tree (value parsed as YAML). Throws

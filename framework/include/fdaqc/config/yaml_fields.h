@@ -19,16 +19,15 @@ namespace fdaqc::config {
 /// Where a YAML node came from: "file:line:col", or "file (--set)" for nodes without a mark.
 std::string location(const YAML::Node& node, const std::string& file);
 /// Throws ConfigError "<location>: <key_path>: <message>".
-[[noreturn]] void fail(const YAML::Node& node, const std::string& file,
-                       const std::string& key_path, const std::string& message);
+[[noreturn]] void fail(const YAML::Node& node, const std::string& file, const std::string& key_path,
+                       const std::string& message);
 std::string join_key(const std::string& prefix, const std::string& name);
 std::string join_choices(const std::vector<std::string>& choices);
 
 // Scalar conversions with strict type checks (throw ConfigError naming the key).
 void read_scalar(const YAML::Node& node, const std::string& file, const std::string& key,
                  bool& out);
-void read_scalar(const YAML::Node& node, const std::string& file, const std::string& key,
-                 int& out);
+void read_scalar(const YAML::Node& node, const std::string& file, const std::string& key, int& out);
 void read_scalar(const YAML::Node& node, const std::string& file, const std::string& key,
                  double& out);
 void read_scalar(const YAML::Node& node, const std::string& file, const std::string& key,
@@ -43,6 +42,8 @@ void read_scalar(const YAML::Node& node, const std::string& file, const std::str
 void read_scalar(const YAML::Node& node, const std::string& file, const std::string& key,
                  std::vector<PluginSlot>& out);
 YAML::Node slot_to_yaml(const PluginSlot& slot);
+/// Shortest decimal text that reads back to exactly `value` (std::to_chars).
+std::string shortest_double(double value);
 
 template <class T>
 struct HasVisit {
@@ -64,15 +65,24 @@ struct HasValidate {
 
 template <class T>
 std::string type_name() {
-  if constexpr (std::is_same_v<T, bool>) return "bool";
-  else if constexpr (std::is_same_v<T, int>) return "int";
-  else if constexpr (std::is_same_v<T, double>) return "double";
-  else if constexpr (std::is_same_v<T, std::string>) return "string";
-  else if constexpr (std::is_same_v<T, std::vector<double>>) return "list<double>";
-  else if constexpr (std::is_same_v<T, std::vector<std::string>>) return "list<string>";
-  else if constexpr (std::is_same_v<T, PluginSlot>) return "plugin";
-  else if constexpr (std::is_same_v<T, std::vector<PluginSlot>>) return "list<plugin>";
-  else return "map";
+  if constexpr (std::is_same_v<T, bool>)
+    return "bool";
+  else if constexpr (std::is_same_v<T, int>)
+    return "int";
+  else if constexpr (std::is_same_v<T, double>)
+    return "double";
+  else if constexpr (std::is_same_v<T, std::string>)
+    return "string";
+  else if constexpr (std::is_same_v<T, std::vector<double>>)
+    return "list<double>";
+  else if constexpr (std::is_same_v<T, std::vector<std::string>>)
+    return "list<string>";
+  else if constexpr (std::is_same_v<T, PluginSlot>)
+    return "plugin";
+  else if constexpr (std::is_same_v<T, std::vector<PluginSlot>>)
+    return "list<plugin>";
+  else
+    return "map";
 }
 
 template <class T>
@@ -84,10 +94,14 @@ YAML::Node to_yaml(const T& value) {
     n = YAML::Node(YAML::NodeType::Sequence);
     for (const auto& x : value) n.push_back(slot_to_yaml(x));
   } else if constexpr (std::is_same_v<T, std::vector<double>> ||
-                std::is_same_v<T, std::vector<std::string>>) {
+                       std::is_same_v<T, std::vector<std::string>>) {
     n = YAML::Node(YAML::NodeType::Sequence);
     for (const auto& x : value) n.push_back(x);
     n.SetStyle(YAML::EmitterStyle::Flow);
+    if constexpr (std::is_same_v<T, std::vector<double>>)
+      for (size_t i = 0; i < value.size(); ++i) n[i] = shortest_double(value[i]);
+  } else if constexpr (std::is_same_v<T, double>) {
+    n = shortest_double(value);
   } else {
     n = value;
   }
@@ -129,8 +143,8 @@ class YamlReader {
       read_scalar(child, file_, key, value);
       if constexpr (std::is_arithmetic_v<T> && !std::is_same_v<T, bool>) {
         if (range && !range->contains(static_cast<double>(value)))
-          fail(child, file_, key, "value " + child.Scalar() + " is outside the allowed range " +
-                                      range->describe());
+          fail(child, file_, key,
+               "value " + child.Scalar() + " is outside the allowed range " + range->describe());
       }
     }
   }
@@ -176,7 +190,8 @@ class DocCollector {
   }
   void choice(const char* name, std::string& value, const char* doc,
               const std::vector<std::string>& choices) {
-    docs.push_back({join_key(prefix_, name), "string", doc, value, "one of " + join_choices(choices)});
+    docs.push_back(
+        {join_key(prefix_, name), "string", doc, value, "one of " + join_choices(choices)});
   }
 
  private:
@@ -236,8 +251,7 @@ void validate_options(const Options& options, const std::string& key_path = "") 
 
 /// Reads options from a YAML map (null/undefined node = all defaults); strict.
 template <class Options>
-Options read_options(const YAML::Node& node, const std::string& file,
-                     const std::string& key_path) {
+Options read_options(const YAML::Node& node, const std::string& file, const std::string& key_path) {
   Options options;
   if (node && !node.IsNull() && !node.IsMap())
     fail(node, file, key_path, "expected a map of options");

@@ -42,4 +42,10 @@ struct SrvfCurve {
 /// degenerate curve.
 SrvfCurve prepare_srvf_curve(const ClosedCurve& curve, int n_samples);
 
+/// As prepare_srvf_curve() but takes the samples as they are (no resampling; reversed to CCW
+/// keeping the first point if needed): for curves that are already the samples wanted, e.g. a
+/// rolled or transformed copy of another prepared shape. Throws InputError for fewer than 16
+/// points, non-finite coordinates, zero area or zero length.
+SrvfCurve srvf_curve_from_samples(const ClosedCurve& samples);
+
 }  // namespace fdaqc

@@ -6,11 +6,15 @@
 #include "fdaqc/core/map_result.h"
 #include "fdaqc/core/tri_mesh.h"
 #include "fdaqc/interfaces/beltrami_solver.h"
+#include "fdaqc/mesh/geometry.h"
 
 namespace fdaqc {
 
 /// Dirichlet data of one map: boundary vertices → target boundary points, interior landmark
-/// vertices → target landmarks (hard constraints).
+/// vertices → target landmarks (hard constraints). Targets are in the target shape's own units
+/// (SPEC §1). boundary_vertices is normally source mesh.boundary_loop (in order) and
+/// boundary_targets[i] the registered target point g(t_i) of sample i; landmark_vertices is
+/// mesh.landmark_vertices and landmark_targets the target landmarks in the same order.
 struct MapConstraints {
   std::vector<int> boundary_vertices;  ///< #B source vertex indices
   Points2 boundary_targets;            ///< #B by 2
@@ -23,13 +27,23 @@ struct MapConstraints {
 /// pairwise run reuses them for every target of the same source.
 class LbsSystems {
  public:
+  /// The mesh and the solver must outlive this object. Index checks happen in the solver's
+  /// prepare() (InputError) on first use of each system.
   LbsSystems(const TriMesh& mesh, const BeltramiSolver& solver,
              std::vector<int> boundary_vertices, std::vector<int> landmark_vertices);
+  /// Constraints = boundary vertices then landmark vertices (values in that order, #B+#L by 2).
   BeltramiSystem& hard();
+  /// Constraints = boundary vertices only (#B by 2); = hard() when there are no landmarks.
   BeltramiSystem& boundary_only();
   const TriMesh& mesh() const { return mesh_; }
+  const std::vector<int>& boundary_vertices() const { return boundary_; }
+  const std::vector<int>& landmark_vertices() const { return landmarks_; }
+  /// P1 gradients of the source mesh (#F by 6), computed on first use and kept.
+  const FaceGradients& gradients();
 
  private:
+  FaceGradients gradients_;
+  bool have_gradients_ = false;
   const TriMesh& mesh_;
   const BeltramiSolver& solver_;
   std::vector<int> boundary_;

@@ -1,0 +1,42 @@
+// fdaqc_bench: one executable for every benchmark (SPEC §9). Each benchmark file defines one
+// entry `int bench_<name>(int argc, char** argv)`; add yours to the table below.
+#include <cstdio>
+#include <cstring>
+#include <string>
+
+int bench_registration(int argc, char** argv);
+int bench_lbs(int argc, char** argv);
+// int bench_analysis(int argc, char** argv);
+
+namespace {
+
+struct Entry {
+  const char* name;
+  int (*run)(int, char**);
+  const char* summary;
+};
+
+const Entry kEntries[] = {
+    {"registration", bench_registration, "DP kernel and registrars on MPEG-7 pairs (SPEC §9)"},
+    {"lbs", bench_lbs, "LBS analyse / factor / solve per Beltrami solver at 1k/5k/20k vertices (SPEC §9)"},
+    // {"analysis", bench_analysis, "..."},
+};
+
+void usage() {
+  std::printf("usage: fdaqc_bench <benchmark> [options]\n\nbenchmarks:\n");
+  for (const Entry& e : kEntries) std::printf("  %-14s %s\n", e.name, e.summary);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2 || !std::strcmp(argv[1], "-h") || !std::strcmp(argv[1], "--help")) {
+    usage();
+    return argc < 2 ? 1 : 0;
+  }
+  for (const Entry& e : kEntries)
+    if (std::string(argv[1]) == e.name) return e.run(argc - 1, argv + 1);
+  std::fprintf(stderr, "unknown benchmark '%s'\n", argv[1]);
+  usage();
+  return 1;
+}

@@ -1,0 +1,81 @@
+#include "run_support.h"
+
+#include <ceres/version.h>
+
+#include <iostream>
+#include <thread>
+
+#include "fdaqc/core/errors.h"
+#include "fdaqc/pipeline/inspect.h"
+#include "fdaqc/pipeline/resolve.h"
+#include "fdaqc/pipeline/run_folder.h"
+#include "plugins/register_builtin.h"
+
+namespace fdaqc::cli {
+
+std::vector<std::string>& command_line() {
+  static std::vector<std::string> line;
+  return line;
+}
+
+void add_run_options(CLI::App* cmd, RunRequest& request) {
+  cmd->add_option("--out", request.out, "Run folder (default: runs/<name>-<UTC time>)");
+  cmd->add_option("--set", request.sets, "Override a config key: --set registrar.type=full_dp")
+      ->take_all();
+  cmd->add_option("--threads", request.threads, "Worker threads (0 = all cores)")
+      ->check(CLI::Range(0, 1024));
+}
+
+namespace {
+
+std::string compact_timestamp() {
+  std::string t = utc_timestamp();  // 2026-12-13T02:10:06Z
+  std::string out;
+  for (char c : t)
+    if (c != '-' && c != ':' && c != 'Z') out += c;
+  return out;
+}
+
+}  // namespace
+
+std::filesystem::path execute_run(const LoadedConfig& loaded_in, const RunRequest& request,
+                                  const std::string& default_name) {
+  LoadedConfig loaded = loaded_in;
+  if (request.threads >= 0) loaded.config.threads = request.threads;
+  int threads = loaded.config.threads;
+  if (threads == 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+
+  // Resolve every plugin before anything is written: a bad config leaves no folder behind.
+  ResolvedPipeline pipeline = resolve_pipeline(loaded, builtin_registries());
+  pipeline.resolved["threads"] = loaded.config.threads;
+
+  const std::filesystem::path dir =
+      request.out.empty()
+          ? std::filesystem::path("runs") / (default_name + "-" + compact_timestamp())
+          : std::filesystem::path(request.out);
+  RunFolder folder(dir);
+  folder.write_resolved_config(pipeline.resolved);
+  Provenance provenance;
+  provenance.command_line = command_line();
+  provenance.seed = loaded.config.seed;
+  provenance.threads = threads;
+  provenance.extra_dependencies = {{"ceres", CERES_VERSION_STRING}};
+  folder.start(provenance);
+  try {
+    const std::string& task = loaded.config.task;
+    if (task == "inspect") {
+      run_inspect(loaded, folder);
+    } else {
+      throw ConfigError(loaded.file + ": task '" + task + "' is not available yet");
+    }
+  } catch (const std::exception& e) {
+    folder.log(std::string("error: ") + e.what());
+    folder.finish("failed");
+    throw;
+  }
+  folder.finish("success");
+  std::cerr << "fdaqc: results in " << dir.string() << "\n";
+  return dir;
+}
+
+}  // namespace fdaqc::cli

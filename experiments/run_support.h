@@ -1,0 +1,35 @@
+#pragma once
+// What every task-running subcommand shares: loading the config (with --set), choosing the run
+// folder, resolving the plugins, writing the resolved config and provenance, dispatching the
+// task, and closing the run.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "fdaqc/config/run_config.h"
+
+namespace fdaqc::cli {
+
+/// The process's command line, recorded in provenance.json.
+std::vector<std::string>& command_line();
+
+/// Options common to task subcommands.
+struct RunRequest {
+  std::string out;                ///< --out DIR ("" = runs/<name>-<timestamp>)
+  std::vector<std::string> sets;  ///< --set key.path=value
+  int threads = -1;               ///< --threads N (-1 = from the config)
+  bool resume = false;            ///< --resume
+  std::string shard;              ///< --shard k/n ("" = everything)
+};
+
+/// Runs `loaded` (task from the config) into a run folder; returns the folder. Throws
+/// fdaqc::Error for bad input (the folder then records status "failed").
+std::filesystem::path execute_run(const LoadedConfig& loaded, const RunRequest& request,
+                                  const std::string& default_name);
+
+/// Adds --out, --set, --threads to a subcommand.
+void add_run_options(CLI::App* cmd, RunRequest& request);
+
+}  // namespace fdaqc::cli

@@ -1,0 +1,38 @@
+#pragma once
+// External agreement scores of a clustering with known labels (SPEC §7) and leave-one-out
+// nearest-neighbour accuracy. Labels are 0-based ints (any non-negative values are accepted).
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace fdaqc::analysis {
+
+/// Maps strings to 0-based ints numbered by first appearance ("AT","HR","AT" → 0,1,0).
+std::vector<int> encode_labels(const std::vector<std::string>& labels);
+
+/// Renumbers labels 0,1,... by first member (the Clustering convention). Throws InputError
+/// on a negative label.
+std::vector<int> canonical_labels(const std::vector<int>& labels);
+
+/// Adjusted Rand index (Hubert & Arabie 1985). Both vectors the same non-zero length and
+/// non-negative (InputError otherwise). When the expected-index correction leaves a zero
+/// denominator (both partitions all-singletons or both one cluster) returns 1.
+double adjusted_rand_index(const std::vector<int>& truth, const std::vector<int>& predicted);
+
+/// Normalised mutual information with the ARITHMETIC-mean normalisation
+/// NMI = I(U;V) / ((H(U) + H(V))/2), scikit-learn's default (average_method="arithmetic").
+/// Natural logs (the base cancels). Both partitions a single cluster → 1; one of them a single
+/// cluster and the other not → 0. Same preconditions as adjusted_rand_index().
+double normalized_mutual_information(const std::vector<int>& truth,
+                                     const std::vector<int>& predicted);
+
+/// Purity = (1/n) Σ_clusters max_class |cluster ∩ class|. Same preconditions.
+double purity(const std::vector<int>& truth, const std::vector<int>& predicted);
+
+/// Leave-one-out 1-nearest-neighbour accuracy: specimen i is predicted the label of its
+/// nearest other specimen under `d` (#n by n, ties → smallest index); returns the fraction
+/// predicted correctly. Requires n ≥ 2, labels.size() == n, finite d (InputError otherwise).
+double loo_1nn_accuracy(const Eigen::MatrixXd& d, const std::vector<int>& labels);
+
+}  // namespace fdaqc::analysis

@@ -1,0 +1,116 @@
+#pragma once
+// Dataset manifests (SPEC §2, §7): a CSV with a header naming the columns
+//
+//   id,outline,landmarks,label,scale,outline_landmarks
+//
+// `id` and `outline` are required, the others optional (the column order is free; other
+// columns are errors). Paths are relative to the manifest's folder.
+// - outline: an image (png, jpg, tif, ...), an outline CSV (`file.csv` or `file.csv#shape_id`),
+//   or a TPS record (`file.tps#ID` or `file.tps#index`, using its first OUTLINES= block, else
+//   its first CURVES= block).
+// - landmarks: empty; `identifly` (the IdentiFly chunk of the outline image); an image path
+//   (its IdentiFly chunk); a landmark CSV (`file.csv[#id]`, default id = the specimen id); or a
+//   TPS (`file.tps[#ID|#index]`, default: the outline's own record if the outline comes from
+//   the same file, else the record whose ID= is the specimen id, else the one whose IMAGE= is
+//   the outline image's file name). Landmarks from images and from CSV files next to an image
+//   outline are pixel coordinates (y down) and are converted like the outline; landmarks next to
+//   CSV/TPS outlines are taken in the outline's coordinates.
+// - label: group label (used only for scoring).
+// - scale: units per pixel, multiplies the coordinates; overrides an IdentiFly resolution; an
+//   error together with a TPS record that has its own SCALE=.
+// - outline_landmarks: landmarks given as outline point indices (`file.csv[#id]`, see
+//   read_outline_landmark_indices_csv()), 0-based indices into the outline as read.
+//
+// Every specimen comes back with a counter-clockwise outline (reversed by signed area when
+// needed, outline landmark indices re-mapped, outline_reversed set), y-up coordinates, the
+// validation of SPEC §2 passed, and, for images, an ImageFrame to draw results back.
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "fdaqc/config/fields.h"
+#include "fdaqc/core/specimen.h"
+#include "fdaqc/io/image_outline.h"
+#include "fdaqc/io/landmark_csv.h"
+#include "fdaqc/io/outline_csv.h"
+#include "fdaqc/io/tps.h"
+#include "fdaqc/io/validation.h"
+
+namespace fdaqc::io {
+
+struct DatasetOptions {
+  // Image -> outline extraction (threshold, morphology, smoothing, preset).
+  ImageOutlineOptions image;
+  // TPS reading (SCALE=, missing-landmark convention).
+  TpsReadOptions tps;
+  // Column names of outline CSV files.
+  OutlineCsvOptions outline_csv;
+  // Column names and index base of landmark CSV files.
+  LandmarkCsvOptions landmark_csv;
+  // Landmark validation (inside, near boundary, duplicates, missing).
+  LandmarkCheckOptions landmarks;
+  // Minimum number of distinct outline points (SPEC §2: 16).
+  int min_outline_points = 16;
+  // "apply": the resolution stored in an IdentiFly chunk (pixels per metre) sets the scale, so
+  // coordinates are in millimetres; "ignore": stay in pixels. A manifest `scale` wins.
+  std::string image_resolution = "apply";
+  // "error": refuse a dataset in which some specimens carry a scale (manifest, TPS SCALE=,
+  // image resolution) and others do not, since their units would differ; "allow".
+  std::string mixed_units = "error";
+
+  template <class V>
+  void visit(V& v) {
+    v.field("image", image, "image to outline extraction");
+    v.field("tps", tps, "TPS reading");
+    v.field("outline_csv", outline_csv, "outline CSV columns");
+    v.field("landmark_csv", landmark_csv, "landmark CSV columns");
+    v.field("landmarks", landmarks, "landmark validation");
+    v.field("min_outline_points", min_outline_points, "minimum distinct outline points",
+            config::Range{3, 1000000});
+    v.choice("image_resolution", image_resolution, "use the IdentiFly resolution as scale",
+             {"apply", "ignore"});
+    v.choice("mixed_units", mixed_units, "specimens with and without a scale", {"error", "allow"});
+  }
+};
+
+/// How one specimen was loaded, for the run log.
+struct SpecimenLoadNote {
+  std::string id;
+  std::string source;                       ///< outline source as resolved
+  std::optional<ImageOutlineReport> image;  ///< for image outlines
+  bool reversed = false;                    ///< outline reversed to make it CCW
+  int removed_duplicate_points = 0;
+  double scale = 1.0;
+  std::string scale_source = "none";  ///< "manifest", "tps", "identifly" or "none"
+  std::vector<LandmarkAdjustment> adjustments;
+
+  /// One line for the log.
+  std::string summary() const;
+};
+
+struct DatasetReport {
+  std::string manifest;
+  std::vector<SpecimenLoadNote> specimens;
+  /// One line per specimen.
+  std::vector<std::string> lines() const;
+};
+
+/// Loads every specimen of a manifest, in manifest order. `report` (optional) receives one note
+/// per specimen. Throws IOError for unreadable files and InputError for any violated rule,
+/// each prefixed "<manifest>:<line>: specimen '<id>': " (the line of the specimen's row); also
+/// InputError for a missing/unknown column, an empty or duplicate id, an empty manifest,
+/// landmark counts that differ between specimens, and mixed units (see mixed_units).
+std::vector<Specimen> load_dataset(const std::filesystem::path& manifest,
+                                   const DatasetOptions& options = {},
+                                   DatasetReport* report = nullptr);
+
+/// Loads one specimen from `spec`: `manifest.csv#id` (one row of a manifest, recognised by its
+/// `id` and `outline` header columns), or an outline source as in the manifest's outline
+/// column (`wing.dw.png`, `shapes.csv#id`, `wings.tps#3`), with landmarks taken from the same
+/// source when it has them (IdentiFly chunk, TPS LM= block). Relative paths are relative to the
+/// current folder. Throws as load_dataset().
+Specimen load_specimen(const std::string& spec, const DatasetOptions& options = {},
+                       SpecimenLoadNote* note = nullptr);
+
+}  // namespace fdaqc::io

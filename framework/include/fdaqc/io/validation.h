@@ -1,0 +1,91 @@
+#pragma once
+// Input validation rules of SPEC §2 that go beyond one outline (validate_outline() in
+// core/closed_curve.h covers too few points, non-finite, zero area and self-intersection):
+// landmarks inside the shape and away from its boundary, duplicate and missing landmarks, and
+// landmark counts across specimens. Every failure is an InputError naming the specimen (or
+// file) and the landmark; nothing here returns NaN.
+#include <string>
+#include <vector>
+
+#include "fdaqc/config/fields.h"
+#include "fdaqc/core/closed_curve.h"
+#include "fdaqc/core/landmarks.h"
+#include "fdaqc/core/specimen.h"
+
+namespace fdaqc::io {
+
+/// Removes exactly repeated consecutive points and a repeated closing point, in place.
+/// Returns, for every input index i, the index of the point that represents it afterwards,
+/// so that landmarks given as outline indices can be re-mapped.
+std::vector<int> normalize_outline(ClosedCurve& curve);
+
+struct LandmarkCheckOptions {
+  // A landmark closer than this to the outline (in specimen units) counts as "near the
+  // boundary" (SPEC: half a mesh edge; the pipeline sets it once the mesh size is known).
+  double min_boundary_distance = 0.0;
+  // What to do with a landmark near the boundary, or outside by at most max_outside_distance:
+  // "error", "boundary" (snap it onto the outline: it becomes a boundary landmark), or
+  // "move_inside" (move it inward to min_boundary_distance from the outline).
+  std::string near_boundary = "error";
+  // A landmark outside the outline by more than this is an error whatever near_boundary says.
+  double max_outside_distance = 0.0;
+  // Two landmarks closer than this are duplicates (0 = only identical coordinates).
+  double duplicate_tolerance = 0.0;
+  // Missing landmarks (TPS -1 -1, NA in CSV): "error" or "allow" (skipped by the checks).
+  std::string missing = "error";
+
+  template <class V>
+  void visit(V& v) {
+    v.field("min_boundary_distance", min_boundary_distance,
+            "landmarks closer than this to the outline are near the boundary",
+            config::Range{0.0, 1e300});
+    v.choice("near_boundary", near_boundary, "policy for landmarks near the boundary",
+             {"error", "boundary", "move_inside"});
+    v.field("max_outside_distance", max_outside_distance,
+            "landmarks further outside than this are always errors", config::Range{0.0, 1e300});
+    v.field("duplicate_tolerance", duplicate_tolerance,
+            "distance below which two landmarks "
+            "are duplicates",
+            config::Range{0.0, 1e300});
+    v.choice("missing", missing, "policy for missing landmarks", {"error", "allow"});
+  }
+};
+
+/// What check_landmarks() did to one landmark.
+struct LandmarkAdjustment {
+  int landmark = 0;       ///< 0-based landmark index
+  std::string action;     ///< "boundary" (snapped onto the outline) or "move_inside"
+  double distance = 0.0;  ///< signed distance to the outline before (negative = outside)
+  Vec2 before = Vec2::Zero();
+  Vec2 after = Vec2::Zero();
+  int nearest_vertex = 0;  ///< outline vertex nearest to the landmark before the change
+};
+
+/// Signed distance from p to the closed polygon: positive inside, negative outside, 0 on it.
+/// `nearest_vertex` (optional) receives the index of the outline vertex nearest to p.
+double signed_distance_to_outline(const ClosedCurve& outline, const Vec2& p,
+                                  int* nearest_vertex = nullptr);
+
+/// Checks every landmark against the outline (which must be valid, see validate_outline()):
+/// finite (unless flagged missing), missing allowed by the options, inside the outline and at
+/// least min_boundary_distance from it. Landmarks near the boundary (or outside by at most
+/// max_outside_distance) are handled by options.near_boundary; the landmarks are changed in
+/// place and every change is returned. Duplicates are checked too (check_duplicate_landmarks).
+/// Throws InputError "<what>: landmark index k ..." for every violation, and for a
+/// move_inside that cannot find a point far enough from the boundary (a part of the shape
+/// thinner than twice the distance).
+std::vector<LandmarkAdjustment> check_landmarks(const ClosedCurve& outline, Landmarks& landmarks,
+                                                const std::string& what,
+                                                const LandmarkCheckOptions& options = {});
+
+/// Throws InputError "<what>: landmark indices i and j coincide ..." if two non-missing
+/// landmarks are within `tolerance` of each other (identical when tolerance is 0).
+void check_duplicate_landmarks(const Landmarks& landmarks, const std::string& what,
+                               double tolerance = 0.0);
+
+/// Throws InputError naming both specimens if their landmark counts differ (the QC map pairs
+/// landmark k of one specimen with landmark k of the other), or if outline landmark counts
+/// differ. An empty list passes.
+void check_landmark_counts(const std::vector<Specimen>& specimens);
+
+}  // namespace fdaqc::io

@@ -1,0 +1,61 @@
+#pragma once
+// The FDA-QC map of one ordered pair (paper §3.1, SPEC §5): boundary registration → boundary
+// condition from the correspondence u(t) → LBS with μ = 0 and the hard constraints → overlap
+// correction. Per-shape work (resampling, SRVF, FFT, mesh) is done once in prepare_shape().
+#include <string>
+
+#include "fdaqc/core/map_result.h"
+#include "fdaqc/core/specimen.h"
+#include "fdaqc/interfaces/curve_registrar.h"
+#include "fdaqc/interfaces/mesher.h"
+#include "fdaqc/interfaces/overlap_corrector.h"
+
+namespace fdaqc {
+
+/// A specimen prepared once for every pair it takes part in.
+struct PreparedShape {
+  const Specimen* specimen = nullptr;
+  SrvfCurve curve;    ///< resampled outline (input units in curve.original) + SRVF + FFT
+  MeshResult mesh;    ///< mesh of curve.original; boundary_loop[i] = vertex of sample i
+  Points2 landmarks;  ///< #L by 2 interior landmarks used as constraints (may be 0 rows)
+  double mesh_ms = 0.0;
+};
+
+/// Resamples the outline to `n_samples`, computes the SRVF and meshes the resampled outline
+/// with the landmarks (if `use_landmarks`) as fixed interior vertices. Throws InputError naming
+/// the specimen for an invalid outline, a missing landmark, or a landmark outside the shape.
+PreparedShape prepare_shape(const Specimen& specimen, int n_samples, const Mesher& mesher,
+                            bool use_landmarks);
+
+/// Target boundary points of the correspondence: row i is the target's resampled outline at
+/// parameter u(t_i) (linear between samples, in the target's own units). #N by 2.
+Points2 boundary_targets(const RegistrationResult& registration, const SrvfCurve& target);
+
+/// Dirichlet data of the map source → target: every boundary vertex of the source mesh to
+/// boundary_targets(), every source landmark vertex to the target's landmark (if both have the
+/// same number of landmarks; InputError naming both specimens otherwise).
+MapConstraints make_constraints(const PreparedShape& source, const PreparedShape& target,
+                                const RegistrationResult& registration);
+
+/// Times of the stages of one map (milliseconds).
+struct PairTimings {
+  double registration_ms = 0.0;
+  double map_ms = 0.0;  ///< LBS + correction
+};
+
+struct PairMapping {
+  RegistrationResult registration;
+  MapResult map;
+  PairTimings timings;
+};
+
+/// Registers and maps source → target. `systems` must be built on source.mesh with its boundary
+/// and landmark vertices (see make_lbs_systems) and may be reused for every target.
+PairMapping map_pair(const PreparedShape& source, const PreparedShape& target,
+                     const CurveRegistrar& registrar, const OverlapCorrector& corrector,
+                     LbsSystems& systems);
+
+/// The LbsSystems of a prepared source shape.
+LbsSystems make_lbs_systems(const PreparedShape& source, const BeltramiSolver& solver);
+
+}  // namespace fdaqc

@@ -1,0 +1,35 @@
+#pragma once
+// Beltrami coefficient of a piecewise-linear map (SPEC §5, paper §2.2 eq. beltramieqt):
+// on each face, with the P1 gradients of the source face, f_z = (f_x - i f_y)/2,
+// f_z̄ = (f_x + i f_y)/2, μ = f_z̄ / f_z.
+#include "fdaqc/core/beltrami_field.h"
+#include "fdaqc/core/tri_mesh.h"
+#include "fdaqc/mesh/geometry.h"
+
+namespace fdaqc {
+
+/// The one overlap test (SPEC §5), used both for counting and for truncating: a face is flipped
+/// when |μ| ≥ 1 or μ is not finite (degenerate image).
+inline bool is_flipped(const Complex& mu) { return !(std::abs(mu) < 1.0); }
+
+/// μ per face (#F) of the map source mesh → `mapped` (#V by 2). A face whose image is
+/// degenerate (f_z = 0) gets a non-finite μ (counted as flipped by is_flipped). Throws
+/// InputError if `mapped` has the wrong size or a source face has zero area.
+BeltramiField beltrami_coefficient(const TriMesh& source, const Points2& mapped);
+
+/// Same with precomputed source gradients (#F by 6, mesh/geometry.h); allocation-free apart from
+/// resizing `mu` to #F.
+void beltrami_coefficient(const FaceGradients& gradients,
+                          const Eigen::Matrix<int, Eigen::Dynamic, 3>& faces,
+                          const Points2& mapped, BeltramiField& mu);
+
+/// Summary of a μ field: flipped = faces with is_flipped(μ); max_abs over finite μ; mean_abs
+/// counts non-finite μ as |μ| = 1 (SPEC §5).
+struct BeltramiStats {
+  int flipped = 0;
+  double max_abs = 0.0;
+  double mean_abs = 0.0;
+};
+BeltramiStats beltrami_stats(const BeltramiField& mu);
+
+}  // namespace fdaqc

@@ -1,0 +1,530 @@
+#include "fdaqc/io/dataset.h"
+
+#include <cmath>
+#include <map>
+#include <memory>
+#include <set>
+#include <sstream>
+
+#include "fdaqc/config/yaml_fields.h"
+#include "fdaqc/core/errors.h"
+#include "fdaqc/io/csv.h"
+#include "fdaqc/io/identifly.h"
+#include "fdaqc/io/image.h"
+#include "io_util.h"
+
+namespace fdaqc::io {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+/// `path#selector` resolved against `base`. A '#' that is part of an existing file name is not
+/// a selector.
+struct Source {
+  fs::path path;
+  std::string selector;
+  std::string text;  ///< as written, for messages
+};
+
+Source split_source(const std::string& text, const fs::path& base) {
+  Source s;
+  s.text = text;
+  auto resolve = [&](const std::string& p) {
+    fs::path path(p);
+    return path.is_absolute() || base.empty() ? path : base / path;
+  };
+  std::error_code ec;
+  const size_t hash = text.rfind('#');
+  if (hash == std::string::npos || fs::is_regular_file(resolve(text), ec)) {
+    s.path = resolve(text);
+    return s;
+  }
+  s.path = resolve(text.substr(0, hash));
+  s.selector = text.substr(hash + 1);
+  return s;
+}
+
+enum class Kind { kImage, kTps, kCsv };
+
+Kind kind_of(const fs::path& path, const char* column) {
+  const std::string e = detail::extension_of(path);
+  if (is_image_path(path)) return Kind::kImage;
+  if (e == "tps") return Kind::kTps;
+  if (e == "csv" || e == "tsv" || e == "txt") return Kind::kCsv;
+  throw InputError(std::string(column) + " " + detail::quoted(path.string()) +
+                   ": unknown file type (expected an image, .csv/.tsv/.txt or .tps)");
+}
+
+/// Files read once per dataset.
+struct Cache {
+  const DatasetOptions& options;
+  std::map<std::string, std::vector<TpsRecord>> tps;
+  std::map<std::string, std::vector<NamedOutline>> outlines;
+  std::map<std::string, std::vector<NamedLandmarks>> landmarks;
+  std::map<std::string, std::map<std::string, std::vector<int>>> indices;
+  std::map<std::string, std::optional<IdentiFlyData>> identifly;
+
+  const std::vector<TpsRecord>& tps_records(const fs::path& p) {
+    auto it = tps.find(p.string());
+    if (it == tps.end()) it = tps.emplace(p.string(), read_tps(p, options.tps)).first;
+    return it->second;
+  }
+  const std::vector<NamedOutline>& outline_shapes(const fs::path& p) {
+    auto it = outlines.find(p.string());
+    if (it == outlines.end())
+      it = outlines.emplace(p.string(), read_outlines_csv(p, options.outline_csv)).first;
+    return it->second;
+  }
+  const std::vector<NamedLandmarks>& landmark_sets(const fs::path& p) {
+    auto it = landmarks.find(p.string());
+    if (it == landmarks.end())
+      it = landmarks.emplace(p.string(), read_landmarks_csv(p, options.landmark_csv)).first;
+    return it->second;
+  }
+  const std::map<std::string, std::vector<int>>& index_sets(const fs::path& p) {
+    auto it = indices.find(p.string());
+    if (it == indices.end())
+      it = indices.emplace(p.string(), read_outline_landmark_indices_csv(p, options.landmark_csv))
+               .first;
+    return it->second;
+  }
+  /// The IdentiFly chunk of a PNG, or nullopt if it has none (a malformed chunk throws).
+  const std::optional<IdentiFlyData>& identifly_of(const fs::path& p) {
+    auto it = identifly.find(p.string());
+    if (it != identifly.end()) return it->second;
+    std::optional<IdentiFlyData> data;
+    if (detail::extension_of(p) == "png") {
+      const PngText png = read_png_text(p);
+      for (const auto& [key, text] : png.entries)
+        if (key == "IdentiFly") {
+          data = parse_identifly(text, p.string());
+          data->width = png.width;
+          data->height = png.height;
+          break;
+        }
+    }
+    return identifly.emplace(p.string(), std::move(data)).first->second;
+  }
+};
+
+struct Entry {
+  std::string id, outline, landmarks, label, scale, outline_landmarks;
+  fs::path base;
+};
+
+template <class T, class Id>
+const T* find_by_id(const std::vector<T>& list, const std::string& id, Id get) {
+  for (const auto& x : list)
+    if (get(x) == id) return &x;
+  return nullptr;
+}
+
+Specimen load_entry(const Entry& e, Cache& cache, SpecimenLoadNote& note) {
+  const DatasetOptions& o = cache.options;
+  Specimen sp;
+  sp.id = e.id;
+  sp.label = e.label;
+  note.id = e.id;
+  if (e.outline.empty()) throw InputError("empty outline column");
+
+  // Outline.
+  const Source os = split_source(e.outline, e.base);
+  const Kind ok = kind_of(os.path, "outline");
+  sp.source = os.path.string() + (os.selector.empty() ? "" : "#" + os.selector);
+  note.source = sp.source;
+  ClosedCurve curve;
+  std::optional<ImageFrame> frame;
+  const TpsRecord* outline_record = nullptr;
+  double scale = 1.0;
+  std::string scale_source = "none";
+  if (ok == Kind::kImage) {
+    if (!os.selector.empty())
+      throw InputError("outline " + detail::quoted(os.text) + ": an image takes no #selector");
+    ImageOutline io = outline_from_image(os.path, o.image);
+    curve = std::move(io.outline);
+    frame = io.frame;
+    note.image = io.report;
+    if (o.image_resolution == "apply") {
+      const auto& idf = cache.identifly_of(os.path);
+      if (idf && idf->resolution_px_per_m) {
+        scale = 1000.0 / *idf->resolution_px_per_m;  // millimetres per pixel
+        scale_source = "identifly";
+      }
+    }
+  } else if (ok == Kind::kTps) {
+    const auto& records = cache.tps_records(os.path);
+    if (records.empty()) throw InputError(os.path.string() + ": no TPS records");
+    const std::string& sel = os.selector.empty() ? e.id : os.selector;
+    outline_record = os.selector.empty() && records.size() == 1
+                         ? &records.front()
+                         : &find_tps_record(records, sel, os.path.string());
+    if (outline_record->dimension != 2)
+      throw InputError(os.path.string() + ": record index " +
+                       std::to_string(outline_record->index) +
+                       " has 3-D landmarks (LM3=); planar morphometry needs LM=");
+    if (!outline_record->outlines.empty())
+      curve.points = outline_record->outlines.front();
+    else if (!outline_record->curves.empty())
+      curve.points = outline_record->curves.front();
+    else
+      throw InputError(os.path.string() + ": record index " +
+                       std::to_string(outline_record->index) +
+                       " has no OUTLINES= or CURVES= block to use as the outline");
+    if (outline_record->scale_applied) {
+      scale = *outline_record->scale;
+      scale_source = "tps";
+    }
+  } else {
+    const auto& shapes = cache.outline_shapes(os.path);
+    const NamedOutline* shape = nullptr;
+    if (!os.selector.empty())
+      shape = find_by_id(shapes, os.selector, [](auto& s) { return s.id; });
+    else if (shapes.size() == 1)
+      shape = &shapes.front();
+    else
+      shape = find_by_id(shapes, e.id, [](auto& s) { return s.id; });
+    if (!shape)
+      throw InputError(os.path.string() + ": no shape with id " +
+                       detail::quoted(os.selector.empty() ? e.id : os.selector));
+    curve = shape->curve;
+  }
+
+  // Landmarks.
+  Landmarks lm;
+  const std::string lm_where = e.landmarks.empty() ? "landmarks" : "landmarks " + e.landmarks;
+  const ImageFrame pixel_frame = frame ? *frame : ImageFrame{};
+  if (detail::iequals(e.landmarks, "identifly")) {
+    if (ok != Kind::kImage)
+      throw InputError("landmarks 'identifly' needs an image outline (the outline is " +
+                       detail::quoted(os.text) + ")");
+    const auto& idf = cache.identifly_of(os.path);
+    if (!idf) throw InputError(os.path.string() + ": PNG has no 'IdentiFly' text chunk");
+    lm.points = pixels_to_specimen(pixel_frame, idf->landmarks);
+    lm.missing.assign(static_cast<size_t>(lm.points.rows()), false);
+  } else if (!e.landmarks.empty()) {
+    const Source ls = split_source(e.landmarks, e.base);
+    const Kind lk = kind_of(ls.path, "landmarks");
+    if (lk == Kind::kImage) {
+      const auto& idf = cache.identifly_of(ls.path);
+      if (!idf) throw InputError(ls.path.string() + ": has no 'IdentiFly' text chunk");
+      if (frame && (idf->width != frame->width || idf->height != frame->height))
+        throw InputError("landmark image " + ls.path.string() + " is " +
+                         std::to_string(idf->width) + "x" + std::to_string(idf->height) +
+                         " but the outline image is " + std::to_string(frame->width) + "x" +
+                         std::to_string(frame->height));
+      ImageFrame f;
+      f.width = idf->width;
+      f.height = idf->height;
+      lm.points = pixels_to_specimen(f, idf->landmarks);
+      lm.missing.assign(static_cast<size_t>(lm.points.rows()), false);
+    } else if (lk == Kind::kTps) {
+      const auto& records = cache.tps_records(ls.path);
+      const TpsRecord* rec = nullptr;
+      if (!ls.selector.empty()) {
+        rec = &find_tps_record(records, ls.selector, ls.path.string());
+      } else if (outline_record && ls.path == os.path) {
+        rec = outline_record;
+      } else {
+        rec = find_by_id(records, e.id, [](auto& r) { return r.id; });
+        if (!rec && ok == Kind::kImage)
+          rec = find_by_id(records, os.path.filename().string(), [](auto& r) { return r.image; });
+        if (!rec && records.size() == 1) rec = &records.front();
+        if (!rec)
+          throw InputError(ls.path.string() + ": no record with ID=" + e.id +
+                           (ok == Kind::kImage ? " or IMAGE=" + os.path.filename().string() : "") +
+                           " (name one: file.tps#ID)");
+      }
+      if (rec->dimension != 2)
+        throw InputError(ls.path.string() + ": record index " + std::to_string(rec->index) +
+                         " has 3-D landmarks (LM3=)");
+      if (rec->scale_applied && scale_source != "tps")
+        throw InputError(ls.path.string() + ": record index " + std::to_string(rec->index) +
+                         " has SCALE= but the outline is not scaled by it (set tps.apply_scale: "
+                         "false, or give the outline in the same TPS file)");
+      lm = rec->landmarks;
+    } else {
+      const auto& sets = cache.landmark_sets(ls.path);
+      const NamedLandmarks* set = nullptr;
+      if (!ls.selector.empty())
+        set = find_by_id(sets, ls.selector, [](auto& s) { return s.id; });
+      else
+        set = find_by_id(sets, e.id, [](auto& s) { return s.id; });
+      if (!set && ls.selector.empty() && sets.size() == 1) set = &sets.front();
+      if (!set)
+        throw InputError(ls.path.string() + ": no landmarks for specimen " +
+                         detail::quoted(ls.selector.empty() ? e.id : ls.selector));
+      lm = set->landmarks;
+      if (ok == Kind::kImage) lm.points = pixels_to_specimen(pixel_frame, lm.points);
+    }
+  }
+
+  // Scale (units per pixel).
+  if (!e.scale.empty()) {
+    double f = 0.0;
+    if (!detail::parse_double(e.scale, f) || !std::isfinite(f) || !(f > 0.0))
+      throw InputError("scale " + detail::quoted(e.scale) + " is not a positive number");
+    if (scale_source == "tps") {
+      if (std::abs(f - scale) > 1e-12 * scale)
+        throw InputError("scale " + e.scale +
+                         " conflicts with the TPS record's SCALE=" + std::to_string(scale));
+    } else {
+      scale = f;
+      scale_source = "manifest";
+    }
+  }
+  if (scale_source != "tps" && scale != 1.0) {
+    curve.points *= scale;
+    lm.points *= scale;
+  }
+  if (frame) frame->scale = scale;
+  sp.scale = scale;
+  note.scale = scale;
+  note.scale_source = scale_source;
+
+  // Landmarks given as outline indices.
+  std::vector<int> outline_idx;
+  if (!e.outline_landmarks.empty()) {
+    const Source is = split_source(e.outline_landmarks, e.base);
+    const auto& sets = cache.index_sets(is.path);
+    const std::string key = is.selector.empty() ? e.id : is.selector;
+    auto it = sets.find(key);
+    if (it == sets.end())
+      throw InputError(is.path.string() + ": no outline landmarks for " + detail::quoted(key));
+    outline_idx = it->second;
+    for (size_t k = 0; k < outline_idx.size(); ++k)
+      if (outline_idx[k] >= curve.size())
+        throw InputError(is.path.string() + ": outline landmark " + std::to_string(k) +
+                         " has point index " + std::to_string(outline_idx[k]) +
+                         " but the outline has " + std::to_string(curve.size()) + " points");
+  }
+
+  // Clean, validate, orient.
+  const Eigen::Index before = curve.size();
+  const std::vector<int> map = normalize_outline(curve);
+  note.removed_duplicate_points = static_cast<int>(before - curve.size());
+  for (int& i : outline_idx) i = map[static_cast<size_t>(i)];
+  validate_outline(curve, os.text, o.min_outline_points);
+  if (orient_counter_clockwise(curve)) {
+    sp.outline_reversed = true;
+    note.reversed = true;
+    for (int& i : outline_idx) i = reversed_index(i, static_cast<int>(curve.size()));
+  }
+  note.adjustments = check_landmarks(curve, lm, lm_where, o.landmarks);
+
+  sp.outline = std::move(curve);
+  sp.landmarks = std::move(lm);
+  sp.outline_landmark_indices = std::move(outline_idx);
+  sp.frame = frame;
+  return sp;
+}
+
+/// Re-throws an fdaqc error with a prefix, keeping its type.
+[[noreturn]] void rethrow_with(const std::string& prefix) {
+  try {
+    throw;
+  } catch (const InputError& e) {
+    throw InputError(prefix + e.what());
+  } catch (const IOError& e) {
+    throw IOError(prefix + e.what());
+  } catch (const ConfigError& e) {
+    throw ConfigError(prefix + e.what());
+  } catch (const Error& e) {
+    throw InputError(prefix + e.what());
+  }
+}
+
+const std::vector<std::string>& manifest_columns() {
+  static const std::vector<std::string> c = {"id",    "outline", "landmarks",
+                                             "label", "scale",   "outline_landmarks"};
+  return c;
+}
+
+struct Manifest {
+  CsvTable table;
+  std::map<std::string, int> column;  ///< manifest column name -> index
+};
+
+Manifest read_manifest(const fs::path& path) {
+  Manifest m{read_csv(path, CsvHeader::kYes), {}};
+  const CsvTable& t = m.table;
+  if (!t.has_header()) throw InputError(path.string() + ": empty manifest");
+  for (size_t c = 0; c < t.header.size(); ++c) {
+    const std::string name = detail::lower(t.header[c]);
+    bool known = false;
+    for (const auto& k : manifest_columns()) known |= k == name;
+    if (!known)
+      throw InputError(detail::at_line(t.file, t.header_line) + ": unknown manifest column " +
+                       detail::quoted(t.header[c]) +
+                       " (allowed: " + config::join_choices(manifest_columns()) + ")");
+    if (!m.column.emplace(name, static_cast<int>(c)).second)
+      throw InputError(detail::at_line(t.file, t.header_line) + ": column " +
+                       detail::quoted(t.header[c]) + " appears twice");
+  }
+  for (const char* required : {"id", "outline"})
+    if (!m.column.count(required))
+      throw InputError(detail::at_line(t.file, t.header_line) + ": manifest has no '" + required +
+                       "' column (columns: id,outline[,landmarks,label,scale,"
+                       "outline_landmarks])");
+  return m;
+}
+
+Entry entry_of(const Manifest& m, const CsvRow& row, const fs::path& base) {
+  if (row.fields.size() != m.table.header.size())
+    throw InputError(m.table.where(row) + ": expected " + std::to_string(m.table.header.size()) +
+                     " columns, got " + std::to_string(row.fields.size()));
+  auto get = [&](const char* name) {
+    auto it = m.column.find(name);
+    return it == m.column.end() ? std::string() : row.fields[static_cast<size_t>(it->second)];
+  };
+  Entry e{get("id"),    get("outline"), get("landmarks"),
+          get("label"), get("scale"),   get("outline_landmarks"),
+          base};
+  if (e.id.empty()) throw InputError(m.table.where(row) + ": empty id");
+  return e;
+}
+
+bool is_manifest(const fs::path& path) {
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) return false;
+  const CsvTable t = read_csv(path, CsvHeader::kYes);
+  return t.column("id") >= 0 && t.column("outline") >= 0;
+}
+
+std::string prefix_of(const CsvTable& t, const CsvRow& row, const std::string& id) {
+  return t.where(row) + ": specimen '" + id + "': ";
+}
+
+}  // namespace
+
+std::string SpecimenLoadNote::summary() const {
+  std::ostringstream s;
+  s << id << ": " << source;
+  if (image) s << " [" << image->summary() << "]";
+  if (reversed) s << ", outline reversed to CCW";
+  if (removed_duplicate_points)
+    s << ", " << removed_duplicate_points << " duplicate points removed";
+  if (scale_source != "none") s << ", scale " << scale << " per px (" << scale_source << ")";
+  for (const auto& a : adjustments)
+    s << ", landmark " << a.landmark << " "
+      << (a.action == "boundary" ? "snapped to the outline" : "moved inside") << " (was "
+      << a.distance << " from it)";
+  return s.str();
+}
+
+std::vector<std::string> DatasetReport::lines() const {
+  std::vector<std::string> out;
+  for (const auto& n : specimens) out.push_back(n.summary());
+  return out;
+}
+
+std::vector<Specimen> load_dataset(const fs::path& manifest, const DatasetOptions& options,
+                                   DatasetReport* report) {
+  config::validate_options(options);
+  const Manifest m = read_manifest(manifest);
+  if (m.table.rows.empty()) throw InputError(manifest.string() + ": manifest has no specimens");
+  const fs::path base = manifest.parent_path();
+  Cache cache{options, {}, {}, {}, {}, {}};
+  std::vector<Specimen> out;
+  std::vector<int> lines;
+  std::vector<SpecimenLoadNote> notes;
+  std::map<std::string, int> seen;
+  for (const CsvRow& row : m.table.rows) {
+    const Entry e = entry_of(m, row, base);
+    auto [it, fresh] = seen.emplace(e.id, row.line);
+    if (!fresh)
+      throw InputError(m.table.where(row) + ": duplicate id " + detail::quoted(e.id) +
+                       " (first at line " + std::to_string(it->second) + ")");
+    SpecimenLoadNote note;
+    try {
+      out.push_back(load_entry(e, cache, note));
+    } catch (const Error&) {
+      rethrow_with(prefix_of(m.table, row, e.id));
+    }
+    lines.push_back(row.line);
+    notes.push_back(std::move(note));
+    // Landmark counts must agree (the QC map pairs landmark k with landmark k).
+    const Specimen& first = out.front();
+    const Specimen& s = out.back();
+    if (s.landmarks.size() != first.landmarks.size())
+      throw InputError(prefix_of(m.table, row, e.id) + "has " + std::to_string(s.landmarks.size()) +
+                       " landmarks but specimen '" + first.id + "' (line " +
+                       std::to_string(lines.front()) + ") has " +
+                       std::to_string(first.landmarks.size()));
+    if (s.outline_landmark_indices.size() != first.outline_landmark_indices.size())
+      throw InputError(prefix_of(m.table, row, e.id) + "has " +
+                       std::to_string(s.outline_landmark_indices.size()) +
+                       " outline landmarks but specimen '" + first.id + "' (line " +
+                       std::to_string(lines.front()) + ") has " +
+                       std::to_string(first.outline_landmark_indices.size()));
+  }
+  if (options.mixed_units == "error") {
+    // All specimens scaled (by any source), or all in raw pixel/file units.
+    std::optional<size_t> scaled, unscaled;
+    for (size_t i = 0; i < out.size(); ++i) {
+      const bool has_scale = notes[i].scale_source != "none";
+      if (has_scale && !scaled) scaled = i;
+      if (!has_scale && !unscaled) unscaled = i;
+    }
+    if (scaled && unscaled)
+      throw InputError(manifest.string() + ": mixed units: specimen '" + out[*scaled].id +
+                       "' (line " + std::to_string(lines[*scaled]) + ") has a scale of " +
+                       std::to_string(out[*scaled].scale) + " per pixel (" +
+                       notes[*scaled].scale_source + ") but specimen '" + out[*unscaled].id +
+                       "' (line " + std::to_string(lines[*unscaled]) +
+                       ") has none; give a scale for every row, or set image_resolution: "
+                       "ignore, or mixed_units: allow");
+  }
+  if (report) {
+    report->manifest = manifest.string();
+    report->specimens = std::move(notes);
+  }
+  return out;
+}
+
+Specimen load_specimen(const std::string& spec, const DatasetOptions& options,
+                       SpecimenLoadNote* note) {
+  config::validate_options(options);
+  Cache cache{options, {}, {}, {}, {}, {}};
+  SpecimenLoadNote local;
+  SpecimenLoadNote& n = note ? *note : local;
+  const Source s = split_source(spec, "");
+  if (kind_of(s.path, "specimen") == Kind::kCsv && is_manifest(s.path)) {
+    if (s.selector.empty())
+      throw InputError(s.path.string() +
+                       ": a manifest holds many specimens; name one "
+                       "(manifest.csv#id)");
+    const Manifest m = read_manifest(s.path);
+    for (const CsvRow& row : m.table.rows) {
+      const Entry e = entry_of(m, row, s.path.parent_path());
+      if (e.id != s.selector) continue;
+      try {
+        return load_entry(e, cache, n);
+      } catch (const Error&) {
+        rethrow_with(prefix_of(m.table, row, e.id));
+      }
+    }
+    throw InputError(s.path.string() + ": no specimen with id " + detail::quoted(s.selector));
+  }
+  Entry e;
+  e.outline = spec;
+  e.id = s.selector.empty() ? s.path.stem().string() : s.selector;
+  const Kind k = kind_of(s.path, "specimen");
+  if (k == Kind::kImage && detail::extension_of(s.path) == "png" && cache.identifly_of(s.path))
+    e.landmarks = "identifly";
+  if (k == Kind::kTps) {
+    e.landmarks = spec;  // the LM= block of the same record
+    if (!s.selector.empty()) {
+      // Prefer the record's own ID for the specimen id.
+      const auto& rec = find_tps_record(cache.tps_records(s.path), s.selector, s.path.string());
+      if (!rec.id.empty()) e.id = rec.id;
+    }
+  }
+  try {
+    return load_entry(e, cache, n);
+  } catch (const Error&) {
+    rethrow_with(spec + ": ");
+  }
+}
+
+}  // namespace fdaqc::io

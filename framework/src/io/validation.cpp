@@ -1,0 +1,216 @@
+#include "fdaqc/io/validation.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "fdaqc/config/yaml_fields.h"
+#include "fdaqc/core/errors.h"
+
+namespace fdaqc::io {
+
+namespace {
+
+std::string fmt(double v) {
+  std::ostringstream s;
+  s.precision(6);
+  s << v;
+  return s.str();
+}
+
+std::string point(const Vec2& p) { return "(" + fmt(p.x()) + ", " + fmt(p.y()) + ")"; }
+
+struct Nearest {
+  double distance = std::numeric_limits<double>::infinity();
+  Vec2 point = Vec2::Zero();
+  Eigen::Index edge = 0;  // edge (i, i+1)
+  int vertex = 0;
+};
+
+Nearest nearest_on_outline(const Points2& p, const Vec2& q) {
+  Nearest best;
+  double best_vertex = std::numeric_limits<double>::infinity();
+  const Eigen::Index n = p.rows();
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const Vec2 a = p.row(i).transpose(), b = p.row((i + 1) % n).transpose();
+    const Vec2 ab = b - a;
+    const double len2 = ab.squaredNorm();
+    const double t = len2 > 0.0 ? std::clamp((q - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+    const Vec2 c = a + t * ab;
+    const double d = (q - c).norm();
+    if (d < best.distance) best.distance = d, best.point = c, best.edge = i;
+    const double dv = (q - a).norm();
+    if (dv < best_vertex) best_vertex = dv, best.vertex = static_cast<int>(i);
+  }
+  return best;
+}
+
+// Winding-number point-in-polygon test in double precision (cv::pointPolygonTest works in
+// float and would lose digits for coordinates in the thousands with sub-micron units).
+bool inside(const Points2& p, const Vec2& q) {
+  int winding = 0;
+  const Eigen::Index n = p.rows();
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const Vec2 a = p.row(i).transpose(), b = p.row((i + 1) % n).transpose();
+    const double cross = (b.x() - a.x()) * (q.y() - a.y()) - (q.x() - a.x()) * (b.y() - a.y());
+    if (a.y() <= q.y()) {
+      if (b.y() > q.y() && cross > 0) ++winding;
+    } else if (b.y() <= q.y() && cross < 0) {
+      --winding;
+    }
+  }
+  return winding != 0;
+}
+
+std::string landmark_name(const Landmarks& lm, Eigen::Index k) {
+  std::string s = "landmark index " + std::to_string(k);
+  if (static_cast<size_t>(k) < lm.names.size() && !lm.names[static_cast<size_t>(k)].empty())
+    s += " (" + lm.names[static_cast<size_t>(k)] + ")";
+  return s;
+}
+
+bool is_missing(const Landmarks& lm, Eigen::Index k) {
+  return static_cast<size_t>(k) < lm.missing.size() && lm.missing[static_cast<size_t>(k)];
+}
+
+}  // namespace
+
+std::vector<int> normalize_outline(ClosedCurve& curve) {
+  const Points2& p = curve.points;
+  const Eigen::Index n = p.rows();
+  std::vector<int> map(static_cast<size_t>(n), 0);
+  std::vector<Eigen::Index> keep;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    if (!keep.empty() && p.row(i) == p.row(keep.back())) {
+      map[static_cast<size_t>(i)] = static_cast<int>(keep.size()) - 1;
+      continue;
+    }
+    map[static_cast<size_t>(i)] = static_cast<int>(keep.size());
+    keep.push_back(i);
+  }
+  // Trailing points equal to the first one (a repeated closing point) map to index 0.
+  while (keep.size() > 1 && p.row(keep.back()) == p.row(keep.front())) {
+    const int dropped = static_cast<int>(keep.size()) - 1;
+    for (auto& m : map)
+      if (m == dropped) m = 0;
+    keep.pop_back();
+  }
+  Points2 out(static_cast<Eigen::Index>(keep.size()), 2);
+  for (size_t k = 0; k < keep.size(); ++k) out.row(static_cast<Eigen::Index>(k)) = p.row(keep[k]);
+  curve.points = std::move(out);
+  return map;
+}
+
+double signed_distance_to_outline(const ClosedCurve& outline, const Vec2& p, int* nearest_vertex) {
+  const Nearest n = nearest_on_outline(outline.points, p);
+  if (nearest_vertex) *nearest_vertex = n.vertex;
+  return inside(outline.points, p) ? n.distance : -n.distance;
+}
+
+std::vector<LandmarkAdjustment> check_landmarks(const ClosedCurve& outline, Landmarks& landmarks,
+                                                const std::string& what,
+                                                const LandmarkCheckOptions& options) {
+  config::validate_options(options, "landmarks");
+  std::vector<LandmarkAdjustment> changes;
+  const Points2& poly = outline.points;
+  if (poly.rows() < 3)
+    throw InputError(what + ": cannot check landmarks against an outline of " +
+                     std::to_string(poly.rows()) + " points");
+  const bool ccw = signed_area(outline) > 0.0;
+  const double d_min = options.min_boundary_distance;
+  for (Eigen::Index k = 0; k < landmarks.size(); ++k) {
+    const std::string name = what + ": " + landmark_name(landmarks, k);
+    if (is_missing(landmarks, k)) {
+      if (options.missing == "error")
+        throw InputError(name + " is missing (set landmarks.missing: allow to accept it)");
+      continue;
+    }
+    const Vec2 p = landmarks.points.row(k).transpose();
+    if (!p.allFinite()) throw InputError(name + " has non-finite coordinates");
+    const Nearest near = nearest_on_outline(poly, p);
+    const bool in = inside(poly, p);
+    const double signed_d = in ? near.distance : -near.distance;
+    if (in && near.distance >= d_min && !(d_min == 0.0 && near.distance == 0.0)) continue;
+    if (!in && near.distance > options.max_outside_distance)
+      throw InputError(name + " at " + point(p) + " lies outside the outline (" +
+                       fmt(near.distance) + " from it)");
+    if (options.near_boundary == "error") {
+      if (!in)
+        throw InputError(name + " at " + point(p) + " lies outside the outline (" +
+                         fmt(near.distance) + " from it)");
+      throw InputError(name + " at " + point(p) + " is " + fmt(near.distance) +
+                       " from the outline, closer than min_boundary_distance " + fmt(d_min) +
+                       " (set landmarks.near_boundary to boundary or move_inside)");
+    }
+    LandmarkAdjustment change;
+    change.landmark = static_cast<int>(k);
+    change.action = options.near_boundary;
+    change.distance = signed_d;
+    change.before = p;
+    change.nearest_vertex = near.vertex;
+    if (options.near_boundary == "boundary") {
+      change.after = near.point;
+    } else {
+      // Inward normal of the nearest edge (left normal of a CCW polygon), then back off until
+      // the point is inside and far enough; a part thinner than 2·d_min has no such point.
+      const Vec2 a = poly.row(near.edge).transpose();
+      const Vec2 b = poly.row((near.edge + 1) % poly.rows()).transpose();
+      Vec2 t = (b - a).normalized();
+      Vec2 inward = ccw ? Vec2(-t.y(), t.x()) : Vec2(t.y(), -t.x());
+      bool ok = false;
+      for (double f : {1.0, 1.5, 2.0, 3.0}) {
+        const Vec2 q = near.point + inward * (f * std::max(d_min, 1e-9 * (1.0 + p.norm())));
+        const Nearest nq = nearest_on_outline(poly, q);
+        if (inside(poly, q) && nq.distance >= d_min * (1.0 - 1e-9)) {
+          change.after = q;
+          ok = true;
+          break;
+        }
+      }
+      if (!ok)
+        throw InputError(name + " at " + point(p) + " cannot be moved to " + fmt(d_min) +
+                         " inside the outline (the shape is too thin there)");
+    }
+    landmarks.points.row(k) = change.after.transpose();
+    changes.push_back(change);
+  }
+  check_duplicate_landmarks(landmarks, what, options.duplicate_tolerance);
+  return changes;
+}
+
+void check_duplicate_landmarks(const Landmarks& landmarks, const std::string& what,
+                               double tolerance) {
+  const Eigen::Index n = landmarks.size();
+  for (Eigen::Index i = 0; i < n; ++i) {
+    if (is_missing(landmarks, i) || !landmarks.points.row(i).allFinite()) continue;
+    for (Eigen::Index j = i + 1; j < n; ++j) {
+      if (is_missing(landmarks, j) || !landmarks.points.row(j).allFinite()) continue;
+      const double d = (landmarks.points.row(i) - landmarks.points.row(j)).norm();
+      if (d <= tolerance)
+        throw InputError(what + ": " + landmark_name(landmarks, i) + " and " +
+                         landmark_name(landmarks, j) + " coincide at " +
+                         point(landmarks.points.row(i).transpose()) +
+                         (tolerance > 0.0 ? " (closer than " + fmt(tolerance) + ")" : ""));
+    }
+  }
+}
+
+void check_landmark_counts(const std::vector<Specimen>& specimens) {
+  if (specimens.empty()) return;
+  const Specimen& first = specimens.front();
+  for (const Specimen& s : specimens) {
+    if (s.landmarks.size() != first.landmarks.size())
+      throw InputError("specimen '" + s.id + "' has " + std::to_string(s.landmarks.size()) +
+                       " landmarks but specimen '" + first.id + "' has " +
+                       std::to_string(first.landmarks.size()) +
+                       " (every specimen needs the same landmarks, in the same order)");
+    if (s.outline_landmark_indices.size() != first.outline_landmark_indices.size())
+      throw InputError("specimen '" + s.id + "' has " +
+                       std::to_string(s.outline_landmark_indices.size()) +
+                       " outline landmarks but specimen '" + first.id + "' has " +
+                       std::to_string(first.outline_landmark_indices.size()));
+  }
+}
+
+}  // namespace fdaqc::io

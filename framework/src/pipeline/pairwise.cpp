@@ -1,0 +1,278 @@
+#include "fdaqc/pipeline/pairwise.h"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <set>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "fdaqc/core/atomic_file.h"
+#include "fdaqc/core/errors.h"
+#include "fdaqc/pipeline/progress.h"
+#include "fdaqc/pipeline/run_folder.h"
+
+namespace fdaqc {
+
+Shard Shard::parse(const std::string& text) {
+  Shard s;
+  const auto slash = text.find('/');
+  try {
+    if (slash == std::string::npos) throw std::invalid_argument("no slash");
+    size_t used = 0;
+    s.index = std::stoi(text.substr(0, slash), &used);
+    if (used != slash) throw std::invalid_argument("index");
+    const std::string count = text.substr(slash + 1);
+    s.count = std::stoi(count, &used);
+    if (used != count.size()) throw std::invalid_argument("count");
+  } catch (const std::exception&) {
+    throw ConfigError("--shard '" + text + "': expected k/n, e.g. 0/2");
+  }
+  if (s.count < 1 || s.index < 0 || s.index >= s.count)
+    throw ConfigError("--shard '" + text + "': need 0 <= k < n");
+  return s;
+}
+
+std::string journal_line(const PairRecord& r) {
+  nlohmann::json j;
+  j["i"] = r.i;
+  j["j"] = r.j;
+  j["ok"] = r.ok;
+  j["d_fda"] = r.d_fda;
+  j["d_qc"] = r.d_qc;
+  j["metrics"] = r.metrics;
+  j["flipped_faces"] = r.flipped_faces;
+  j["iterations"] = r.iterations;
+  j["landmark_residual_max"] = r.landmark_residual_max;
+  j["status"] = r.status;
+  j["branch"] = r.branch;
+  j["error"] = r.error;
+  j["ms"] = r.ms;
+  return j.dump();
+}
+
+std::vector<PairRecord> read_journal(const std::filesystem::path& journal) {
+  std::vector<PairRecord> out;
+  std::ifstream in(journal);
+  if (!in) return out;
+  std::string line;
+  int line_no = 0;
+  std::vector<std::string> lines;
+  while (std::getline(in, line)) lines.push_back(line);
+  for (const auto& l : lines) {
+    ++line_no;
+    if (l.empty()) continue;
+    nlohmann::json j;
+    try {
+      j = nlohmann::json::parse(l);
+      PairRecord r;
+      r.i = j.at("i");
+      r.j = j.at("j");
+      r.ok = j.at("ok");
+      r.d_fda = j.at("d_fda");
+      r.d_qc = j.at("d_qc");
+      r.metrics = j.at("metrics").get<std::vector<double>>();
+      r.flipped_faces = j.at("flipped_faces");
+      r.iterations = j.at("iterations");
+      r.landmark_residual_max = j.at("landmark_residual_max");
+      r.status = j.at("status");
+      r.branch = j.at("branch");
+      r.error = j.at("error");
+      r.ms = j.at("ms");
+      out.push_back(r);
+    } catch (const std::exception& e) {
+      // A run killed while writing leaves at most one partial line, the last one.
+      if (line_no == static_cast<int>(lines.size())) break;
+      throw IOError(journal.string() + ":" + std::to_string(line_no) +
+                    ": malformed journal line (" + e.what() + ")");
+    }
+  }
+  return out;
+}
+
+namespace {
+
+double ms_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+      .count();
+}
+
+// Runs `work(k)` for k in [0, count) on `threads` threads, taking indices in order.
+template <class F>
+void parallel_for(int count, int threads, F&& work) {
+  std::atomic<int> next{0};
+  std::mutex error_mutex;
+  std::exception_ptr first_error;
+  auto loop = [&] {
+    for (int k = next++; k < count; k = next++) {
+      try {
+        work(k);
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(error_mutex);
+        if (!first_error) first_error = std::current_exception();
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < std::max(1, std::min(threads, count)); ++t) pool.emplace_back(loop);
+  loop();
+  for (auto& t : pool) t.join();
+  if (first_error) std::rethrow_exception(first_error);
+}
+
+}  // namespace
+
+PairwiseResult run_pairwise(const std::vector<Specimen>& specimens,
+                            const ResolvedPipeline& pipeline, const PairwiseOptions& options,
+                            ProgressReporter* progress, RunFolder* folder) {
+  const int n = static_cast<int>(specimens.size());
+  if (n < 2)
+    throw InputError("a pairwise run needs at least 2 specimens, got " + std::to_string(n));
+  PairwiseResult result;
+  for (const auto& s : specimens) result.ids.push_back(s.id);
+
+  // Resume: pairs already in the journal are not computed again.
+  std::set<std::pair<int, int>> done;
+  std::vector<PairRecord> records;
+  if (options.resume && !options.journal.empty()) {
+    for (const auto& r : read_journal(options.journal)) {
+      if (r.i < 0 || r.i >= n || r.j < 0 || r.j >= n)
+        throw IOError(options.journal.string() + ": pair (" + std::to_string(r.i) + ", " +
+                      std::to_string(r.j) + ") does not belong to this dataset");
+      if (done.insert({r.i, r.j}).second) records.push_back(r);
+    }
+    // Rewrite the journal without a possibly truncated tail line.
+    std::string text;
+    for (const auto& r : records) text += journal_line(r) + "\n";
+    write_file_atomic(options.journal, text);
+  }
+  std::vector<int> sources;
+  long todo = 0;
+  for (int i = 0; i < n; ++i) {
+    if (!options.shard.owns_source(i)) continue;
+    int missing = 0;
+    for (int j = 0; j < n; ++j)
+      if (j != i && !done.count({i, j})) ++missing;
+    if (missing > 0) sources.push_back(i);
+    todo += missing;
+  }
+  if (folder)
+    folder->log("pairwise: " + std::to_string(n) + " specimens, " + std::to_string(todo) +
+                " pairs to compute, " + std::to_string(done.size()) + " from the journal");
+
+  // Shapes: every target is needed by every source, so prepare all of them once.
+  std::vector<PreparedShape> shapes(static_cast<size_t>(n));
+  const auto prep_start = std::chrono::steady_clock::now();
+  parallel_for(n, options.threads, [&](int k) {
+    shapes[static_cast<size_t>(k)] =
+        prepare_shape(specimens[static_cast<size_t>(k)], options.n_samples, *pipeline.mesher,
+                      options.use_landmarks);
+  });
+  result.shape_prep_ms = ms_since(prep_start);
+
+  std::mutex journal_mutex;
+  std::ofstream journal;
+  if (!options.journal.empty()) {
+    journal.open(options.journal, std::ios::app);
+    if (!journal) throw IOError(options.journal.string() + ": cannot open the journal");
+  }
+  parallel_for(static_cast<int>(sources.size()), options.threads, [&](int k) {
+    const int i = sources[static_cast<size_t>(k)];
+    const PreparedShape& source = shapes[static_cast<size_t>(i)];
+    LbsSystems systems = make_lbs_systems(source, *pipeline.beltrami_solver);
+    for (int j = 0; j < n; ++j) {
+      if (j == i || done.count({i, j})) continue;
+      PairRecord r;
+      r.i = i;
+      r.j = j;
+      const auto start = std::chrono::steady_clock::now();
+      try {
+        const PairMapping m = map_pair(source, shapes[static_cast<size_t>(j)], *pipeline.registrar,
+                                       *pipeline.overlap_corrector, systems);
+        const PairOutcome outcome{*source.specimen, *shapes[static_cast<size_t>(j)].specimen,
+                                  source.mesh.mesh, m.registration, m.map};
+        r.d_fda = m.registration.distance;
+        r.d_qc = m.map.mean_abs_mu;
+        for (const auto& [name, metric] : pipeline.metrics)
+          r.metrics.push_back(metric->evaluate(outcome));
+        r.flipped_faces = m.map.flipped_faces;
+        r.iterations = m.map.iterations;
+        r.landmark_residual_max =
+            m.map.landmark_residuals.size() ? m.map.landmark_residuals.maxCoeff() : 0.0;
+        r.status = to_string(m.map.status);
+        r.branch = m.map.branch;
+        r.ok = true;
+      } catch (const Error& e) {
+        r.ok = false;
+        r.status = "error";
+        r.error = e.what();
+      }
+      r.ms = ms_since(start);
+      {
+        std::lock_guard<std::mutex> lock(journal_mutex);
+        if (journal.is_open()) {
+          journal << journal_line(r) << "\n";
+          journal.flush();
+        }
+        records.push_back(r);
+        if (!r.ok && folder)
+          folder->log("pair " + source.specimen->id + " -> " +
+                      specimens[static_cast<size_t>(j)].id + " failed: " + r.error);
+      }
+      if (progress) progress->advance();
+    }
+  });
+  std::sort(records.begin(), records.end(), [](const PairRecord& a, const PairRecord& b) {
+    return std::tie(a.i, a.j) < std::tie(b.i, b.j);
+  });
+  for (const auto& r : records) result.failed += r.ok ? 0 : 1;
+  result.records = std::move(records);
+  return result;
+}
+
+namespace {
+
+template <class Get>
+Eigen::MatrixXd directed(const std::vector<PairRecord>& records, int n, Get get,
+                         std::vector<std::pair<int, int>>* filled) {
+  Eigen::MatrixXd m = Eigen::MatrixXd::Zero(n, n);
+  Eigen::Matrix<bool, Eigen::Dynamic, Eigen::Dynamic> have =
+      Eigen::Matrix<bool, Eigen::Dynamic, Eigen::Dynamic>::Constant(n, n, false);
+  for (const auto& r : records) {
+    if (!r.ok) continue;
+    m(r.i, r.j) = get(r);
+    have(r.i, r.j) = true;
+  }
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      if (i == j || have(i, j)) continue;
+      if (!have(j, i))
+        throw SolverError("pair " + std::to_string(i) + " <-> " + std::to_string(j) +
+                          ": no successful map in either direction");
+      m(i, j) = m(j, i);
+      if (filled) filled->push_back({i, j});
+    }
+  return m;
+}
+
+}  // namespace
+
+Eigen::MatrixXd directed_matrix(const std::vector<PairRecord>& records, int n,
+                                double PairRecord::*field,
+                                std::vector<std::pair<int, int>>* filled) {
+  return directed(
+      records, n, [field](const PairRecord& r) { return r.*field; }, filled);
+}
+
+Eigen::MatrixXd directed_metric_matrix(const std::vector<PairRecord>& records, int n,
+                                       size_t metric_index) {
+  return directed(
+      records, n, [metric_index](const PairRecord& r) { return r.metrics.at(metric_index); },
+      nullptr);
+}
+
+}  // namespace fdaqc

@@ -1,0 +1,34 @@
+#pragma once
+// Helpers shared by the meshers (plugins/meshers/): input rules, the constrained Delaunay
+// triangulation they rely on (CGAL, implemented in cgal_delaunay.cpp) and output finishing.
+#include "fdaqc/core/closed_curve.h"
+#include "fdaqc/core/tri_mesh.h"
+#include "fdaqc/interfaces/mesher.h"
+
+namespace fdaqc::meshing {
+
+/// Checks a mesher's input (SPEC §4): a valid CCW outline (≥ 3 distinct points, finite,
+/// positive signed area, simple) and interior points (#L by 2) strictly inside, distinct and not
+/// on the outline. Throws InputError naming the offending sample or landmark.
+void validate_input(const ClosedCurve& boundary, const Points2& interior_points);
+
+/// Mean edge length of the closed polygon.
+double mean_edge_length(const Points2& polygon);
+
+/// Constrained Delaunay triangulation of `points` (#P by 2) whose first `n_boundary` rows form
+/// the closed CCW outline, inserted as constraint edges (never split). Returns the faces inside
+/// the outline (#F by 3, CCW, indices into `points`). Throws SolverError if points coincide or
+/// the outline edges are not all edges of the result.
+Eigen::Matrix<int, Eigen::Dynamic, 3> constrained_delaunay(const Points2& points, int n_boundary);
+
+/// True when constrained_delaunay() is available (built with CGAL).
+bool have_constrained_delaunay();
+
+/// Builds the MeshResult from vertices ordered [outline (n_boundary); landmarks (n_landmarks);
+/// others] and faces: drops vertices used by no face (never fixed ones: SolverError), checks
+/// that the boundary loop is the outline in order and every face is CCW and non-degenerate
+/// (SolverError otherwise), and fills the quality report.
+MeshResult finish_mesh(Points2 vertices, Eigen::Matrix<int, Eigen::Dynamic, 3> faces,
+                       int n_boundary, int n_landmarks, int iterations);
+
+}  // namespace fdaqc::meshing

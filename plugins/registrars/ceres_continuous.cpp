@@ -1,0 +1,173 @@
+// ceres_continuous registrar (SPEC §3.5.3).
+#include "plugins/registrars/ceres_continuous.h"
+
+#include <ceres/ceres.h>
+
+#include <cmath>
+#include <vector>
+
+#include "fdaqc/curve/dp_registration.h"
+#include "fdaqc/curve/warp.h"
+#include "plugins/registrars/full_dp.h"
+#include "plugins/registrars/shift_sparse_dp.h"
+
+namespace fdaqc {
+
+namespace {
+
+// x = [θ, m, a_1..a_K, b_1..b_K]; minimises -F(θ, s0 + m, γ(x)) with the exact gradient
+// (chain rule through γ_k = S_k/S, S_k = Σ_{l<k} e_l, e_l = δ0_l exp(u_l)).
+class NegativeInnerProduct final : public ceres::FirstOrderFunction {
+ public:
+  NegativeInnerProduct(const WarpEvaluator& eval, const Eigen::VectorXd& gamma0, double shift0,
+                       int terms, bool refine_shift)
+      : eval_(eval), n_(eval.size()), k_(terms), shift0_(shift0), refine_shift_(refine_shift) {
+    delta0_.resize(n_);
+    for (int l = 0; l < n_; ++l) delta0_[l] = std::max(gamma0[l + 1] - gamma0[l], 1e-12);
+    basis_cos_.resize(n_, k_);
+    basis_sin_.resize(n_, k_);
+    for (int l = 0; l < n_; ++l)
+      for (int j = 0; j < k_; ++j) {
+        const double a = 2.0 * M_PI * (j + 1) * (l + 0.5) / n_;
+        basis_cos_(l, j) = std::cos(a);
+        basis_sin_(l, j) = std::sin(a);
+      }
+    e_.resize(n_);
+    gamma_.resize(n_ + 1);
+    dgamma_.resize(n_ + 1);
+  }
+
+  int NumParameters() const override { return 2 + 2 * k_; }
+
+  // γ(x) into gamma_ (and e_, S); false if the slopes overflow.
+  bool warp(const double* x, double& total) const {
+    total = 0.0;
+    for (int l = 0; l < n_; ++l) {
+      double u = 0.0;
+      for (int j = 0; j < k_; ++j) u += x[2 + j] * basis_cos_(l, j) + x[2 + k_ + j] * basis_sin_(l, j);
+      if (!(std::abs(u) < 30.0)) return false;
+      e_[l] = delta0_[l] * std::exp(u);
+      total += e_[l];
+    }
+    double run = 0.0;
+    gamma_[0] = 0.0;
+    for (int l = 0; l < n_; ++l) {
+      run += e_[l];
+      gamma_[l + 1] = run / total;
+    }
+    gamma_[n_] = 1.0;
+    return true;
+  }
+
+  bool Evaluate(const double* x, double* cost, double* gradient) const override {
+    double total;
+    if (!warp(x, total)) return false;
+    const double m = refine_shift_ ? x[1] : 0.0;
+    double d_theta = 0.0, d_shift = 0.0;
+    const double f =
+        eval_.inner_product_and_gradient(gamma_, shift0_ + m, x[0], d_theta, d_shift, dgamma_);
+    if (!std::isfinite(f)) return false;
+    *cost = -f;
+    if (gradient) {
+      gradient[0] = -d_theta;
+      gradient[1] = refine_shift_ ? -d_shift : 0.0;
+      // dF/de_l = (1/S)[Σ_{k>l} G_k - Σ_k G_k γ_k]; dF/du_l = e_l dF/de_l.
+      double weighted = 0.0;
+      for (int k = 0; k <= n_; ++k) weighted += dgamma_[k] * gamma_[k];
+      for (int j = 0; j < 2 * k_; ++j) gradient[2 + j] = 0.0;
+      double suffix = 0.0;
+      for (int l = n_ - 1; l >= 0; --l) {
+        suffix += dgamma_[l + 1];
+        const double du = e_[l] * (suffix - weighted) / total;
+        for (int j = 0; j < k_; ++j) {
+          gradient[2 + j] -= du * basis_cos_(l, j);
+          gradient[2 + k_ + j] -= du * basis_sin_(l, j);
+        }
+      }
+    }
+    return true;
+  }
+
+  Eigen::VectorXd gamma_at(const double* x) const {
+    double total;
+    if (!warp(x, total)) return Eigen::VectorXd();
+    return gamma_;
+  }
+
+ private:
+  const WarpEvaluator& eval_;
+  int n_, k_;
+  double shift0_;
+  bool refine_shift_;
+  Eigen::VectorXd delta0_;
+  Eigen::MatrixXd basis_cos_, basis_sin_;
+  // Scratch of one evaluation (this object lives for one register_pair() call only).
+  mutable Eigen::VectorXd e_, gamma_, dgamma_;
+};
+
+}  // namespace
+
+CeresContinuousRegistrar::CeresContinuousRegistrar(const Options& options) : options_(options) {
+  if (options.initializer == "full_dp") {
+    FullDpRegistrar::Options o;
+    o.max_step = options.max_step;
+    initializer_ = std::make_unique<FullDpRegistrar>(o);
+  } else {
+    ShiftSparseDpRegistrar::Options o;
+    o.max_step = options.max_step;
+    initializer_ = std::make_unique<ShiftSparseDpRegistrar>(o);
+  }
+}
+
+CeresContinuousRegistrar::~CeresContinuousRegistrar() = default;
+
+RegistrationResult CeresContinuousRegistrar::register_pair(const SrvfCurve& source,
+                                                           const SrvfCurve& target) const {
+  check_registration_inputs(source, target, "ceres_continuous");
+  RegistrationResult init = initializer_->register_pair(source, target);
+  const int n = init.n_samples;
+  const WarpEvaluator eval(source.q_complex, target.q_complex);
+  const double f0 = eval.inner_product(init.gamma, init.shift, init.rotation);
+
+  auto* fn = new NegativeInnerProduct(eval, init.gamma, init.shift, options_.warp_terms,
+                                      options_.refine_shift);
+  ceres::GradientProblem problem(fn);  // takes ownership of fn
+  std::vector<double> x(2 + 2 * options_.warp_terms, 0.0);
+  x[0] = init.rotation;
+  ceres::GradientProblemSolver::Options so;
+  so.line_search_direction_type = ceres::LBFGS;
+  so.max_num_iterations = options_.max_iterations;
+  so.function_tolerance = options_.function_tolerance;
+  so.gradient_tolerance = 1e-14;
+  so.parameter_tolerance = 1e-14;
+  so.logging_type = ceres::SILENT;
+  so.minimizer_progress_to_stdout = false;
+  ceres::GradientProblemSolver::Summary summary;
+  ceres::Solve(so, problem, x.data(), &summary);
+
+  RegistrationResult result = init;
+  result.message = "ceres_continuous: initialiser kept (" + summary.message + ")";
+  const Eigen::VectorXd gamma = fn->gamma_at(x.data());
+  if (gamma.size() == n + 1) {
+    double shift = init.shift + (options_.refine_shift ? x[1] : 0.0);
+    shift -= std::floor(shift);
+    // Closed-form rotation refit on the refined warp (free improvement, SPEC §3.4).
+    const Complex corr = eval.correlation(gamma, shift);
+    const double theta = best_rotation(corr);
+    const double f1 = std::abs(corr) / n;
+    if (std::isfinite(f1) && f1 > f0 + 1e-12) {
+      result.gamma = gamma;
+      result.shift = shift;
+      result.shift_samples = static_cast<int>(std::lround(shift * n)) % n;
+      result.rotation = theta;
+      result.inner_product = eval.inner_product(gamma, shift, theta);
+      result.message = "ceres_continuous: refined by " + std::to_string(f1 - f0) + " (" +
+                       std::to_string(summary.iterations.size()) + " L-BFGS iterations)";
+    }
+  }
+  result.status = Status::kSuccess;
+  finish_result(result);
+  return result;
+}
+
+}  // namespace fdaqc

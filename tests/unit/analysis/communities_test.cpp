@@ -1,0 +1,119 @@
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include "fdaqc/analysis/communities.h"
+#include "fdaqc/analysis/scores.h"
+#include "fdaqc/core/errors.h"
+#include "graphs.h"
+
+using namespace fdaqc;
+using namespace fdaqc::analysis;
+using Catch::Matchers::Contains;
+using fdaqc::test::clique_graph;
+using fdaqc::test::clique_labels;
+
+TEST_CASE("generalized Erdős numbers on a path have the closed form", "[analysis]") {
+  // Path 0-1-2, unit weights, root 0. ε_0 = 0. Node 2 has the single neighbour 1:
+  // ε_2 = 1/(1/(ε_1+1)) = ε_1 + 1. Node 1: W_1 = 2, ε_1 = 2/(1/(0+1) + 1/(ε_2+1))
+  // = 2/(1 + 1/(ε_1+2)) → ε_1² + 2ε_1 - 2·... solve: ε_1(1 + 1/(ε_1+2)) = 2
+  // ⇔ ε_1² + 3ε_1 = 2ε_1 + 4 ⇔ ε_1² + ε_1 - 4 = 0 ⇔ ε_1 = (-1 + sqrt 17)/2 = 1.5616.
+  Eigen::MatrixXd a = Eigen::MatrixXd::Zero(3, 3);
+  a(0, 1) = a(1, 0) = a(1, 2) = a(2, 1) = 1;
+  GenOptions tight;
+  tight.tolerance = 1e-10;
+  int sweeps = 0;
+  const Eigen::VectorXd e = generalized_erdos_numbers(a, 0, tight, &sweeps);
+  CHECK(e[0] == 0.0);
+  CHECK(e[1] == Approx((-1 + std::sqrt(17.0)) / 2).epsilon(1e-8));
+  CHECK(e[2] == Approx(e[1] + 1).epsilon(1e-8));
+  CHECK(sweeps > 1);
+  // Scaling every weight by c scales ε by 1/c (weights are doubles, never truncated).
+  const Eigen::VectorXd h = generalized_erdos_numbers(0.5 * a, 0, tight);
+  CHECK(h[1] == Approx(2 * e[1]).epsilon(1e-8));
+  // Unreachable nodes get +inf, not a number that grew until the sweep cap.
+  Eigen::MatrixXd b = Eigen::MatrixXd::Zero(4, 4);
+  b.topLeftCorner(3, 3) = a;
+  CHECK(std::isinf(generalized_erdos_numbers(b, 0, {})[3]));
+}
+
+TEST_CASE("GEN finds two cliques joined by a weak edge", "[analysis]") {
+  const auto a = clique_graph({5, 5}, 1.0, 0.1, false);
+  const auto r = gen_communities(a);
+  CHECK(r.n_communities == 2);
+  CHECK(adjusted_rand_index(clique_labels({5, 5}), r.labels) == 1.0);
+  CHECK(r.labels[0] == 0);
+  CHECK(r.isolated.empty());
+  CHECK(r.unconverged_roots == 0);
+}
+
+TEST_CASE("GEN on weighted and unweighted rings of cliques", "[analysis]") {
+  for (double bridge : {1.0, 0.2}) {
+    const std::vector<int> sizes{5, 4, 6, 5};
+    const auto a = clique_graph(sizes, 1.0, bridge, true);
+    const auto r = gen_communities(a);
+    INFO("bridge " << bridge << ": before repair " << r.communities_before_repair << ", merges "
+                   << r.repair_merges);
+    CHECK(r.n_communities == 4);
+    CHECK(adjusted_rand_index(clique_labels(sizes), r.labels) == 1.0);
+  }
+  // Heterogeneous intra weights (weighted cliques of 3 and 2 weight levels).
+  auto a = clique_graph({6, 6, 6}, 1.0, 0.3, true);
+  for (int i = 0; i < 6; ++i)
+    for (int j = 0; j < 6; ++j)
+      if (i != j) a(i, j) = 0.6 + 0.05 * ((i + j) % 3);
+  const auto r = gen_communities(a);
+  CHECK(r.n_communities == 3);
+  CHECK(adjusted_rand_index(clique_labels({6, 6, 6}), r.labels) == 1.0);
+}
+
+TEST_CASE("GEN reports isolated nodes as singletons instead of dropping them", "[analysis]") {
+  // Two isolated nodes placed first and in the middle (by permuting a clique graph).
+  const auto base = clique_graph({4, 5}, 1.0, 0.1, false, 2);  // nodes 9, 10 isolated
+  const int n = int(base.rows());
+  std::vector<int> perm{9, 0, 1, 2, 3, 10, 4, 5, 6, 7, 8};  // new i ← old perm[i]
+  Eigen::MatrixXd a(n, n);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) a(i, j) = base(perm[i], perm[j]);
+  a(0, 0) = 1.0;  // a self-loop on an isolated node is ignored, weights stay aligned
+  a(2, 2) = 1.0;
+  const auto r = gen_communities(a);
+  CHECK(r.isolated == std::vector<int>{0, 5});
+  CHECK(r.n_communities == 4);
+  CHECK(r.labels == std::vector<int>{0, 1, 1, 1, 1, 2, 3, 3, 3, 3, 3});
+}
+
+TEST_CASE("GEN fracture repair runs with 0.5 weights (the int-sum bug)", "[analysis]") {
+  // Two planted groups {0..5}, {6..11} (a random graph, within-group edge probability 0.7,
+  // between 0.05). Friend paths fracture it into 3 communities; fracture repair must merge
+  // one pair to recover the 2 groups. With every weight halved (as the 0.5 entries of a
+  // thresholded graph) ε scales by 2 and the repair ratios are unchanged, so the result must be
+  // identical; the authors' int weight sums would see k = 0 everywhere and never repair.
+  const char* rows[] = {"001111100000", "000111000000", "100111000000", "111000000000",
+                        "111001000010", "111010000000", "100000011011", "000000100100",
+                        "000000100011", "000000010011", "000010101100", "000000101100"};
+  Eigen::MatrixXd a(12, 12);
+  for (int i = 0; i < 12; ++i)
+    for (int j = 0; j < 12; ++j) a(i, j) = rows[i][j] == '1' ? 1.0 : 0.0;
+  REQUIRE((a - a.transpose()).isZero());
+  const std::vector<int> truth{0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 1, 1};
+  const auto full = gen_communities(a);
+  CHECK(full.communities_before_repair == 3);
+  CHECK(full.repair_merges == 1);
+  CHECK(full.labels == truth);
+  const auto half = gen_communities(0.5 * a);
+  CHECK(half.communities_before_repair == 3);
+  CHECK(half.repair_merges == 1);
+  CHECK(half.labels == truth);
+}
+
+TEST_CASE("GEN rejects bad weight matrices", "[analysis]") {
+  Eigen::MatrixXd a = Eigen::MatrixXd::Zero(3, 3);
+  a(0, 1) = 1;
+  CHECK_THROWS_WITH(gen_communities(a), Contains("not symmetric") && Contains("(0,1)"));
+  a(1, 0) = 1;
+  a(1, 2) = a(2, 1) = -1;
+  CHECK_THROWS_WITH(gen_communities(a), Contains("negative"));
+  a(1, 2) = a(2, 1) = std::nan("");
+  CHECK_THROWS_WITH(gen_communities(a), Contains("NaN"));
+}
