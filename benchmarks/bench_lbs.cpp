@@ -37,7 +37,10 @@ int bench_lbs(int argc, char** argv) {
   for (int i = 1; i + 1 < argc; ++i)
     if (!std::strcmp(argv[i], "--repeats")) repeats = std::max(1, std::atoi(argv[i + 1]));
   const Registries& reg = builtin_registries();
-  std::printf("| solver | options | vertices | landmarks | prepare (analyse) ms | first solve (factor+solve) ms | new mu: refactor+solve ms | new boundary only ms | max diff vs lbs_cholmod |\n");
+  std::printf(
+      "| solver | options | vertices | landmarks | prepare (analyse) ms | first solve "
+      "(factor+solve) ms | new mu: refactor+solve ms | new boundary only ms | max diff vs "
+      "lbs_cholmod |\n");
   std::printf("|---|---|---:|---:|---:|---:|---:|---:|---:|\n");
   struct Variant {
     std::string solver;
@@ -59,11 +62,13 @@ int bench_lbs(int argc, char** argv) {
     Points2 values(static_cast<Eigen::Index>(constrained.size()), 2), values2;
     for (size_t k = 0; k < constrained.size(); ++k) {
       const Vec2 p = mesh.vertices.row(constrained[k]);
-      values.row(static_cast<Eigen::Index>(k)) << 1.5 * p.x() + 0.1 * p.y() * p.y(), p.y() + 0.05 * p.x();
+      values.row(static_cast<Eigen::Index>(k)) << 1.5 * p.x() + 0.1 * p.y() * p.y(),
+          p.y() + 0.05 * p.x();
     }
     values2 = values;
     values2.col(0).array() += 0.01;
-    BeltramiField mu0 = BeltramiField::Zero(mesh.n_faces()), mu1(mesh.n_faces()), mu2(mesh.n_faces());
+    BeltramiField mu0 = BeltramiField::Zero(mesh.n_faces()), mu1(mesh.n_faces()),
+                  mu2(mesh.n_faces());
     for (Eigen::Index t = 0; t < mesh.n_faces(); ++t) {
       const double x = mesh.vertices(mesh.faces(t, 0), 0);
       mu1[t] = Complex(0.2 * std::sin(3 * x), 0.1);
@@ -94,11 +99,14 @@ int bench_lbs(int argc, char** argv) {
       auto system = solver->prepare(mesh, constrained);
       system->solve(mu1, values2, mapped);
       double diff = 0.0;
-      if (reference.rows() == 0) reference = mapped;
-      else diff = (mapped - reference).cwiseAbs().maxCoeff();
-      std::printf("| %s | %s=%s | %lld | %d | %.2f | %.2f | %.2f | %.3f | %.1e |\n", var.solver.c_str(),
-                  var.key.c_str(), var.value.c_str(), static_cast<long long>(mesh.n_vertices()),
-                  n_landmarks, median(prepare), median(first), median(new_mu), median(new_bc), diff);
+      if (reference.rows() == 0)
+        reference = mapped;
+      else
+        diff = (mapped - reference).cwiseAbs().maxCoeff();
+      std::printf("| %s | %s=%s | %lld | %d | %.2f | %.2f | %.2f | %.3f | %.1e |\n",
+                  var.solver.c_str(), var.key.c_str(), var.value.c_str(),
+                  static_cast<long long>(mesh.n_vertices()), n_landmarks, median(prepare),
+                  median(first), median(new_mu), median(new_bc), diff);
     }
   }
   return 0;

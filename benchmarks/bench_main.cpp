@@ -18,7 +18,8 @@ struct Entry {
 
 const Entry kEntries[] = {
     {"registration", bench_registration, "DP kernel and registrars on MPEG-7 pairs (SPEC §9)"},
-    {"lbs", bench_lbs, "LBS analyse / factor / solve per Beltrami solver at 1k/5k/20k vertices (SPEC §9)"},
+    {"lbs", bench_lbs,
+     "LBS analyse / factor / solve per Beltrami solver at 1k/5k/20k vertices (SPEC §9)"},
     // {"analysis", bench_analysis, "..."},
 };
 

@@ -1,11 +1,12 @@
 // Registration benchmarks (SPEC §9): one DP at N × M, and every registrar on ≥ 100 MPEG-7
 // pairs (half within-class) from data/fdasrsf_mpeg7_curves, scored against full_dp.
 // Usage: fdaqc_bench registration [--pairs P] [--sizes 200,400] [--skip-dp] [--skip-pairs]
+//        [--only NAME [--params '{key: value}']]   (full_dp always runs: it is the reference)
 // Run it on one core (taskset -c 0) for the figures in docs/benchmarks.md.
 #include <algorithm>
-#include <ctime>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <fstream>
 #include <map>
 #include <random>
@@ -97,7 +98,8 @@ void bench_dp() {
   }
 }
 
-void bench_pairs(int n_pairs, const std::vector<int>& sizes) {
+void bench_pairs(int n_pairs, const std::vector<int>& sizes, const std::string& only,
+                 const std::string& params) {
   const auto shapes =
       load_mpeg7(std::string(FDAQC_SOURCE_DIR) + "/data/fdasrsf_mpeg7_curves/mpeg7_subset.csv");
   std::map<std::pair<int, int>, int> index;
@@ -118,18 +120,22 @@ void bench_pairs(int n_pairs, const std::vector<int>& sizes) {
   const auto& reg = fdaqc::builtin_registries().registrars;
   std::vector<std::string> names = reg.names();
   // full_dp first: it is the reference.
-  std::stable_partition(names.begin(), names.end(), [](const std::string& s) { return s == "full_dp"; });
+  std::stable_partition(names.begin(), names.end(),
+                        [](const std::string& s) { return s == "full_dp"; });
   std::printf("\n### Registrars on %zu MPEG-7 pairs (%d within-class), one thread\n\n",
               pairs.size(), static_cast<int>((pairs.size() + 1) / 2));
-  std::printf("| N | registrar | ms/pair (mean) | ms/pair (max) | mean d | mean |d - d_full| | "
-              "max |d - d_full| | mean (d - d_full) | pairs improved vs init |\n");
+  std::printf(
+      "| N | registrar | ms/pair (mean) | ms/pair (max) | mean d | mean |d - d_full| | "
+      "max |d - d_full| | mean (d - d_full) | pairs improved vs init |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|\n");
   for (int n : sizes) {
     std::vector<fdaqc::SrvfCurve> prepared;
     for (const auto& s : shapes) prepared.push_back(fdaqc::prepare_srvf_curve(s.curve, n));
     std::vector<double> ref;
     for (const auto& name : names) {
-      auto r = reg.create(name);
+      if (!only.empty() && name != only && name != "full_dp") continue;
+      auto r = (name == only && !params.empty()) ? reg.create(name, YAML::Load(params))
+                                                 : reg.create(name);
       std::vector<double> dist, ms;
       for (auto [a, b] : pairs) {
         const auto t0 = Clock::now();
@@ -167,12 +173,21 @@ int bench_registration(int argc, char** argv) {
   int n_pairs = 120;
   std::vector<int> sizes{200, 400};
   bool dp = true, pairs = true;
+  std::string only, params;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--pairs" && i + 1 < argc) n_pairs = std::stoi(argv[++i]);
-    else if (a == "--sizes" && i + 1 < argc) sizes = parse_list(argv[++i]);
-    else if (a == "--skip-dp") dp = false;
-    else if (a == "--skip-pairs") pairs = false;
+    if (a == "--pairs" && i + 1 < argc)
+      n_pairs = std::stoi(argv[++i]);
+    else if (a == "--sizes" && i + 1 < argc)
+      sizes = parse_list(argv[++i]);
+    else if (a == "--skip-dp")
+      dp = false;
+    else if (a == "--only" && i + 1 < argc)
+      only = argv[++i];
+    else if (a == "--params" && i + 1 < argc)
+      params = argv[++i];  // YAML map for --only
+    else if (a == "--skip-pairs")
+      pairs = false;
     else {
       std::fprintf(stderr, "unknown option %s\n", a.c_str());
       return 1;
@@ -180,6 +195,6 @@ int bench_registration(int argc, char** argv) {
   }
   std::printf("## Registration\n");
   if (dp) bench_dp();
-  if (pairs) bench_pairs(n_pairs, sizes);
+  if (pairs) bench_pairs(n_pairs, sizes, only, params);
   return 0;
 }

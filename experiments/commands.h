@@ -9,5 +9,7 @@ namespace fdaqc::cli {
 void add_plugins_command(CLI::App& app);
 void add_run_command(CLI::App& app);
 void add_inspect_command(CLI::App& app);
+void add_analyze_command(CLI::App& app);
+void add_merge_command(CLI::App& app);
 
 }  // namespace fdaqc::cli

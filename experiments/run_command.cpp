@@ -12,6 +12,7 @@ void add_run_command(CLI::App& app) {
   static RunRequest request;
   cmd->add_option("config", config_path, "Run config (YAML)")->required()->check(CLI::ExistingFile);
   add_run_options(cmd, request);
+  add_pairwise_options(cmd, request);
   cmd->callback([] {
     const LoadedConfig loaded = load_run_config(config_path, request.sets);
     execute_run(loaded, request, std::filesystem::path(config_path).stem().string());
@@ -38,6 +39,50 @@ void add_inspect_command(CLI::App& app) {
     loaded.config.dataset.manifest = std::filesystem::absolute(manifest).string();
     execute_run(loaded, request,
                 "inspect-" + std::filesystem::path(manifest).parent_path().filename().string());
+  });
+}
+
+}  // namespace fdaqc::cli
+
+namespace fdaqc::cli {
+
+void add_analyze_command(CLI::App& app) {
+  auto* cmd = app.add_subcommand(
+      "analyze", "Pairwise FDA-QC analysis of a collection: matrices, β sweep, clusters, MDS");
+  static std::string config_path;
+  static RunRequest request;
+  cmd->add_option("config", config_path, "Run config (YAML); its task is set to analyze")
+      ->required()
+      ->check(CLI::ExistingFile);
+  add_run_options(cmd, request);
+  add_pairwise_options(cmd, request);
+  cmd->callback([] {
+    std::vector<std::string> sets = request.sets;
+    sets.insert(sets.begin(), "task=analyze");
+    const LoadedConfig loaded = load_run_config(config_path, sets);
+    execute_run(loaded, request, std::filesystem::path(config_path).stem().string());
+  });
+}
+
+void add_merge_command(CLI::App& app) {
+  auto* cmd = app.add_subcommand(
+      "merge", "Merge the journals of shard runs (--shard k/n) and finish the analysis");
+  static std::string config_path;
+  static std::vector<std::string> shards;
+  static RunRequest request;
+  cmd->add_option("config", config_path,
+                  "The config the shards ran (e.g. a shard's "
+                  "config.resolved.yaml)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cmd->add_option("shards", shards, "Shard run folders")->required()->check(CLI::ExistingDirectory);
+  add_run_options(cmd, request);
+  cmd->callback([] {
+    std::vector<std::string> sets = request.sets;
+    sets.insert(sets.begin(), "task=analyze");
+    const LoadedConfig loaded = load_run_config(config_path, sets);
+    request.merge_from.assign(shards.begin(), shards.end());
+    execute_run(loaded, request, "merge");
   });
 }
 

@@ -6,6 +6,7 @@
 #include <thread>
 
 #include "fdaqc/core/errors.h"
+#include "fdaqc/pipeline/analyze.h"
 #include "fdaqc/pipeline/inspect.h"
 #include "fdaqc/pipeline/resolve.h"
 #include "fdaqc/pipeline/run_folder.h"
@@ -24,6 +25,14 @@ void add_run_options(CLI::App* cmd, RunRequest& request) {
       ->take_all();
   cmd->add_option("--threads", request.threads, "Worker threads (0 = all cores)")
       ->check(CLI::Range(0, 1024));
+}
+
+void add_pairwise_options(CLI::App* cmd, RunRequest& request) {
+  cmd->add_flag("--resume", request.resume,
+                "Resume the run in --out DIR from its journal (finished pairs are kept)");
+  cmd->add_option("--shard", request.shard,
+                  "Compute only shard k of n (sources i with i mod n = k), e.g. 0/2; finish "
+                  "with fdaqc merge");
 }
 
 namespace {
@@ -49,6 +58,9 @@ std::filesystem::path execute_run(const LoadedConfig& loaded_in, const RunReques
   ResolvedPipeline pipeline = resolve_pipeline(loaded, builtin_registries());
   pipeline.resolved["threads"] = loaded.config.threads;
 
+  if (!request.shard.empty()) Shard::parse(request.shard);  // fail before writing anything
+  if (request.resume && request.out.empty())
+    throw ConfigError("--resume needs --out DIR, the folder of the run to resume");
   const std::filesystem::path dir =
       request.out.empty()
           ? std::filesystem::path("runs") / (default_name + "-" + compact_timestamp())
@@ -63,8 +75,16 @@ std::filesystem::path execute_run(const LoadedConfig& loaded_in, const RunReques
   folder.start(provenance);
   try {
     const std::string& task = loaded.config.task;
-    if (task == "inspect") {
+    if (!request.merge_from.empty()) {
+      merge_shards(request.merge_from, loaded, pipeline, folder);
+    } else if (task == "inspect") {
       run_inspect(loaded, folder);
+    } else if (task == "analyze") {
+      AnalyzeRequest analyze;
+      analyze.threads = threads;
+      analyze.resume = request.resume;
+      if (!request.shard.empty()) analyze.shard = Shard::parse(request.shard);
+      run_analyze(loaded, pipeline, analyze, folder);
     } else {
       throw ConfigError(loaded.file + ": task '" + task + "' is not available yet");
     }

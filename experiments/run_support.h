@@ -17,11 +17,12 @@ std::vector<std::string>& command_line();
 
 /// Options common to task subcommands.
 struct RunRequest {
-  std::string out;                ///< --out DIR ("" = runs/<name>-<timestamp>)
-  std::vector<std::string> sets;  ///< --set key.path=value
-  int threads = -1;               ///< --threads N (-1 = from the config)
-  bool resume = false;            ///< --resume
-  std::string shard;              ///< --shard k/n ("" = everything)
+  std::string out;                                ///< --out DIR ("" = runs/<name>-<timestamp>)
+  std::vector<std::string> sets;                  ///< --set key.path=value
+  int threads = -1;                               ///< --threads N (-1 = from the config)
+  bool resume = false;                            ///< --resume
+  std::string shard;                              ///< --shard k/n ("" = everything)
+  std::vector<std::filesystem::path> merge_from;  ///< shard folders for `fdaqc merge`
 };
 
 /// Runs `loaded` (task from the config) into a run folder; returns the folder. Throws
@@ -31,5 +32,7 @@ std::filesystem::path execute_run(const LoadedConfig& loaded, const RunRequest& 
 
 /// Adds --out, --set, --threads to a subcommand.
 void add_run_options(CLI::App* cmd, RunRequest& request);
+/// Adds --resume and --shard.
+void add_pairwise_options(CLI::App* cmd, RunRequest& request);
 
 }  // namespace fdaqc::cli

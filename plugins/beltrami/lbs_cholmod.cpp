@@ -112,8 +112,8 @@ class CholmodSystem final : public BeltramiSystem {
                         std::to_string(common_.status) + ")");
     if (common_.status == CHOLMOD_NOT_POSDEF || factor_->minor < factor_->n) {
       std::ostringstream s;
-      s << "lbs_cholmod: the reduced LBS matrix is not positive definite (column "
-        << factor_->minor << " of " << factor_->n
+      s << "lbs_cholmod: the reduced LBS matrix is not positive definite (column " << factor_->minor
+        << " of " << factor_->n
         << "); a free vertex is probably not connected to a constrained one";
       throw SolverError(s.str());
     }

@@ -3,7 +3,6 @@
 #include <Eigen/IterativeLinearSolvers>
 #include <Eigen/OrderingMethods>
 
-
 #include "fdaqc/config/yaml_fields.h"
 #include "fdaqc/core/errors.h"
 #include "fdaqc/qc/lbs.h"
@@ -13,11 +12,11 @@ namespace fdaqc {
 namespace {
 
 using SparseD = Eigen::SparseMatrix<double>;
-using IcholCg = Eigen::ConjugateGradient<SparseD, Eigen::Lower | Eigen::Upper,
-                                         Eigen::IncompleteCholesky<double, Eigen::Lower,
-                                                                   Eigen::AMDOrdering<int>>>;
-using JacobiCg =
-    Eigen::ConjugateGradient<SparseD, Eigen::Lower | Eigen::Upper, Eigen::DiagonalPreconditioner<double>>;
+using IcholCg = Eigen::ConjugateGradient<
+    SparseD, Eigen::Lower | Eigen::Upper,
+    Eigen::IncompleteCholesky<double, Eigen::Lower, Eigen::AMDOrdering<int>>>;
+using JacobiCg = Eigen::ConjugateGradient<SparseD, Eigen::Lower | Eigen::Upper,
+                                          Eigen::DiagonalPreconditioner<double>>;
 
 /// One prepared system: reduced pattern, preconditioner pattern (analysed once), warm start.
 template <class Cg>

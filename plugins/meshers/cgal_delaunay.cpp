@@ -37,9 +37,12 @@ struct VertexIndex {
 
 // Plain CDT with an int per vertex (index into the input points) for distmesh.
 using InfoVb = CGAL::Triangulation_vertex_base_with_info_2<VertexIndex, K>;
-using PlainFb = CGAL::Constrained_triangulation_face_base_2<K, CGAL::Triangulation_face_base_with_info_2<int, K>>;
+using PlainFb =
+    CGAL::Constrained_triangulation_face_base_2<K,
+                                                CGAL::Triangulation_face_base_with_info_2<int, K>>;
 using PlainTds = CGAL::Triangulation_data_structure_2<InfoVb, PlainFb>;
-using PlainCdt = CGAL::Constrained_Delaunay_triangulation_2<K, PlainTds, CGAL::Exact_predicates_tag>;
+using PlainCdt =
+    CGAL::Constrained_Delaunay_triangulation_2<K, PlainTds, CGAL::Exact_predicates_tag>;
 
 // Mesh_2 CDT (vertex/face bases needed by the mesher and Lloyd).
 using MeshVb0 = CGAL::Triangulation_vertex_base_with_info_2<VertexIndex, K>;
@@ -72,8 +75,8 @@ class OutlineSafeCriteria : public SizeCriteria {
     CGAL::Mesh_2::Face_badness operator()(const MeshCdt::Face_handle& fh, Quality& q) const {
       const CGAL::Mesh_2::Face_badness b = SizeCriteria::Is_bad::operator()(fh, q);
       if (b == CGAL::Mesh_2::NOT_BAD) return b;
-      const K::Point_2 c =
-          CGAL::circumcenter(fh->vertex(0)->point(), fh->vertex(1)->point(), fh->vertex(2)->point());
+      const K::Point_2 c = CGAL::circumcenter(fh->vertex(0)->point(), fh->vertex(1)->point(),
+                                              fh->vertex(2)->point());
       if (polygon_signed_distance(*outline_, Vec2(c.x(), c.y())) > -clearance_)
         return CGAL::Mesh_2::NOT_BAD;
       return b;
@@ -140,8 +143,8 @@ Eigen::Matrix<int, Eigen::Dynamic, 3> constrained_delaunay(const Points2& points
   for (Eigen::Index k = 0; k < points.rows(); ++k) {
     auto v = cdt.insert(K::Point_2(points(k, 0), points(k, 1)), hint);
     if (v->info().value != 0)
-      throw SolverError("constrained_delaunay: point " + std::to_string(k) + " coincides with point " +
-                        std::to_string(v->info().value - 1));
+      throw SolverError("constrained_delaunay: point " + std::to_string(k) +
+                        " coincides with point " + std::to_string(v->info().value - 1));
     v->info().value = static_cast<int>(k) + 1;  // 1-based while inserting so 0 means "new"
     handles[static_cast<size_t>(k)] = v;
     hint = v->face();
@@ -157,7 +160,8 @@ Eigen::Matrix<int, Eigen::Dynamic, 3> constrained_delaunay(const Points2& points
   faces.reserve(cdt.number_of_faces());
   for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f)
     if (f->info() == 1)
-      faces.emplace_back(f->vertex(0)->info().value - 1, f->vertex(1)->info().value - 1, f->vertex(2)->info().value - 1);
+      faces.emplace_back(f->vertex(0)->info().value - 1, f->vertex(1)->info().value - 1,
+                         f->vertex(2)->info().value - 1);
   Eigen::Matrix<int, Eigen::Dynamic, 3> out(static_cast<Eigen::Index>(faces.size()), 3);
   for (size_t t = 0; t < faces.size(); ++t) out.row(static_cast<Eigen::Index>(t)) = faces[t];
   return out;
@@ -199,7 +203,8 @@ MeshResult CgalDelaunay::mesh(const ClosedCurve& boundary, const Points2& interi
   const double shape = std::sin(theta) * std::sin(theta);
   double longest = 0.0;
   for (int i = 0; i < nb; ++i)
-    longest = std::max(longest, (boundary.points.row((i + 1) % nb) - boundary.points.row(i)).norm());
+    longest =
+        std::max(longest, (boundary.points.row((i + 1) % nb) - boundary.points.row(i)).norm());
   CGAL::Delaunay_mesher_no_edge_refinement_2<MeshCdt, OutlineSafeCriteria> mesher(
       cdt, OutlineSafeCriteria(shape, options_.size_factor * h, &boundary.points, 0.51 * longest));
   std::list<K::Point_2> no_seeds;
@@ -218,7 +223,8 @@ MeshResult CgalDelaunay::mesh(const ClosedCurve& boundary, const Points2& interi
         }
       } while (++c != done);
     }
-    CGAL::lloyd_optimize_mesh_2(cdt, CGAL::parameters::max_iteration_number = options_.lloyd_iterations);
+    CGAL::lloyd_optimize_mesh_2(cdt,
+                                CGAL::parameters::max_iteration_number = options_.lloyd_iterations);
   }
 
   // Vertices: fixed points keep 1-based infos 1..nb+nl; Steiner points follow in lexicographic
@@ -241,7 +247,8 @@ MeshResult CgalDelaunay::mesh(const ClosedCurve& boundary, const Points2& interi
   std::vector<Eigen::Vector3i> faces;
   for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f)
     if (f->is_in_domain())
-      faces.emplace_back(f->vertex(0)->info().value - 1, f->vertex(1)->info().value - 1, f->vertex(2)->info().value - 1);
+      faces.emplace_back(f->vertex(0)->info().value - 1, f->vertex(1)->info().value - 1,
+                         f->vertex(2)->info().value - 1);
   // Canonical face order: rotate each face to start at its smallest index (keeps CCW), sort.
   for (auto& f : faces) {
     while (f[0] > f[1] || f[0] > f[2]) f = Eigen::Vector3i(f[1], f[2], f[0]);

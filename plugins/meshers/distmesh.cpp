@@ -16,7 +16,8 @@ namespace fdaqc {
 namespace {
 
 /// Unique undirected edges (a < b) of the faces.
-void bars_of(const Eigen::Matrix<int, Eigen::Dynamic, 3>& faces, std::vector<std::pair<int, int>>& bars) {
+void bars_of(const Eigen::Matrix<int, Eigen::Dynamic, 3>& faces,
+             std::vector<std::pair<int, int>>& bars) {
   bars.clear();
   bars.reserve(static_cast<size_t>(faces.rows()) * 3);
   for (Eigen::Index t = 0; t < faces.rows(); ++t)
@@ -121,7 +122,8 @@ MeshResult DistMesh::mesh(const ClosedCurve& boundary, const Points2& interior) 
     for (size_t b = 0; b < bars.size(); ++b) {
       const double f = std::max(l0 - lengths[b], 0.0);
       if (f == 0.0 || lengths[b] == 0.0) continue;
-      const Eigen::RowVector2d v = (f / lengths[b]) * (p.row(bars[b].first) - p.row(bars[b].second));
+      const Eigen::RowVector2d v =
+          (f / lengths[b]) * (p.row(bars[b].first) - p.row(bars[b].second));
       force.row(bars[b].first) += v;
       force.row(bars[b].second) -= v;
     }

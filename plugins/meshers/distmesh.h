@@ -50,8 +50,10 @@ class DistMesh final : public Mesher {
       v.field("stop_min_angle_deg", stop_min_angle_deg,
               "stop when the minimum angle reaches this (0 = off)", config::Range{0.0, 60.0});
       v.field("max_iterations", max_iterations, "iteration cap", config::Range{0, 1e7});
-      v.field("boundary_margin", boundary_margin, "minimum distance of free points to the "
-              "outline (x h0)", config::Range{0.0, 1.0});
+      v.field("boundary_margin", boundary_margin,
+              "minimum distance of free points to the "
+              "outline (x h0)",
+              config::Range{0.0, 1.0});
       v.field("seed", seed, "RNG seed", config::Range{0, 2147483647});
     }
   };

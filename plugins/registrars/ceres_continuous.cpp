@@ -44,7 +44,8 @@ class NegativeInnerProduct final : public ceres::FirstOrderFunction {
     total = 0.0;
     for (int l = 0; l < n_; ++l) {
       double u = 0.0;
-      for (int j = 0; j < k_; ++j) u += x[2 + j] * basis_cos_(l, j) + x[2 + k_ + j] * basis_sin_(l, j);
+      for (int j = 0; j < k_; ++j)
+        u += x[2 + j] * basis_cos_(l, j) + x[2 + k_ + j] * basis_sin_(l, j);
       if (!(std::abs(u) < 30.0)) return false;
       e_[l] = delta0_[l] * std::exp(u);
       total += e_[l];
@@ -134,6 +135,10 @@ RegistrationResult CeresContinuousRegistrar::register_pair(const SrvfCurve& sour
   ceres::GradientProblem problem(fn);  // takes ownership of fn
   std::vector<double> x(2 + 2 * options_.warp_terms, 0.0);
   x[0] = init.rotation;
+  // Start just off the DP lattice: at the DP warp every path vertex sits exactly on a cell
+  // boundary, where F has kinks and the one-sided gradient misleads the line search.
+  x[1] = options_.refine_shift ? 1e-3 / n : 0.0;
+  if (options_.warp_terms > 0) x[2] = 1e-3;
   ceres::GradientProblemSolver::Options so;
   so.line_search_direction_type = ceres::LBFGS;
   so.max_num_iterations = options_.max_iterations;

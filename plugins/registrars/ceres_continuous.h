@@ -18,21 +18,19 @@ class CeresContinuousRegistrar : public CurveRegistrar {
  public:
   struct Options {
     std::string initializer = "shift_sparse_dp";  // DP registrar giving seed, θ and γ0
-    int max_step = 7;             // DP step-set size M of the initialiser (SPEC §3.3)
-    int warp_terms = 12;          // K: Fourier terms of the log-slope correction u
-    int max_iterations = 200;     // L-BFGS iteration cap
+    int max_step = 7;                   // DP step-set size M of the initialiser (SPEC §3.3)
+    int warp_terms = 12;                // K: Fourier terms of the log-slope correction u
+    int max_iterations = 200;           // L-BFGS iteration cap
     double function_tolerance = 1e-12;  // relative change of the objective that stops L-BFGS
-    bool refine_shift = true;     // optimise the continuous seed shift m
+    bool refine_shift = true;           // optimise the continuous seed shift m
     template <class V>
     void visit(V& v) {
       v.choice("initializer", initializer, "DP registrar that provides the starting point",
                {"shift_sparse_dp", "full_dp"});
-      v.field("max_step", max_step, "DP step-set size M of the initialiser",
-              config::Range{1, 20});
+      v.field("max_step", max_step, "DP step-set size M of the initialiser", config::Range{1, 20});
       v.field("warp_terms", warp_terms, "Fourier terms K of the warp correction",
               config::Range{0, 200});
-      v.field("max_iterations", max_iterations, "L-BFGS iteration cap",
-              config::Range{0, 100000});
+      v.field("max_iterations", max_iterations, "L-BFGS iteration cap", config::Range{0, 100000});
       v.field("function_tolerance", function_tolerance,
               "relative objective change that stops L-BFGS", config::Range{0, 1});
       v.field("refine_shift", refine_shift, "optimise the continuous seed shift");
@@ -41,8 +39,7 @@ class CeresContinuousRegistrar : public CurveRegistrar {
 
   explicit CeresContinuousRegistrar(const Options& options);
   ~CeresContinuousRegistrar() override;
-  RegistrationResult register_pair(const SrvfCurve& source,
-                                   const SrvfCurve& target) const override;
+  RegistrationResult register_pair(const SrvfCurve& source, const SrvfCurve& target) const override;
 
  private:
   Options options_;

@@ -35,8 +35,8 @@ RegistrationResult FullDpRegistrar::register_pair(const SrvfCurve& source,
     }
   }
   RegistrationResult result = solver.make_result(best);
-  result.message = "full_dp: " + std::to_string(n) + " seeds, top " + std::to_string(k) +
-                   " refined";
+  result.message =
+      "full_dp: " + std::to_string(n) + " seeds, top " + std::to_string(k) + " refined";
   return result;
 }
 

@@ -13,7 +13,7 @@ class FullDpRegistrar : public CurveRegistrar {
   struct Options {
     int max_step = 7;  // DP step-set size M: steps (a,b) coprime, 1 ≤ a,b ≤ M (SPEC §3.3)
     int rounds = 2;    // DPs per seed in the refit loop (DP, refit θ, DP again if θ moved)
-    int top_k = 8;     // seeds (best after round one) that get the further rounds
+    int top_k = 32;    // seeds (best after round one) that get the further rounds
     template <class V>
     void visit(V& v) {
       v.field("max_step", max_step, "DP step-set size M (coprime steps up to M)",
@@ -25,8 +25,7 @@ class FullDpRegistrar : public CurveRegistrar {
   };
 
   explicit FullDpRegistrar(const Options& options);
-  RegistrationResult register_pair(const SrvfCurve& source,
-                                   const SrvfCurve& target) const override;
+  RegistrationResult register_pair(const SrvfCurve& source, const SrvfCurve& target) const override;
 
  private:
   Options options_;

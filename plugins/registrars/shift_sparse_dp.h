@@ -11,12 +11,12 @@ namespace fdaqc {
 class ShiftSparseDpRegistrar : public CurveRegistrar {
  public:
   struct Options {
-    int max_step = 7;          // DP step-set size M (SPEC §3.3)
-    int rounds = 2;            // DP + rotation-refit rounds for the rigid seed and the winner
-    int sparse_seeds = 16;     // seeds of stage (b), evenly spaced (every N/sparse_seeds)
-    int climb_candidates = 3;  // best distinct candidates hill-climbed in stage (c)
-    int climb_reach = 2;       // neighbours s±1..s±reach tried at each climbing step
-    int strip_half_width = 10; // half-width (samples) of the strip DPs while climbing
+    int max_step = 7;           // DP step-set size M (SPEC §3.3)
+    int rounds = 2;             // DP + rotation-refit rounds for the rigid seed and the winner
+    int sparse_seeds = 16;      // seeds of stage (b), evenly spaced (every N/sparse_seeds)
+    int climb_candidates = 3;   // best distinct candidates hill-climbed in stage (c)
+    int climb_reach = 2;        // neighbours s±1..s±reach tried at each climbing step
+    int strip_half_width = 10;  // half-width (samples) of the strip DPs while climbing
     template <class V>
     void visit(V& v) {
       v.field("max_step", max_step, "DP step-set size M (coprime steps up to M)",
@@ -35,8 +35,7 @@ class ShiftSparseDpRegistrar : public CurveRegistrar {
   };
 
   explicit ShiftSparseDpRegistrar(const Options& options);
-  RegistrationResult register_pair(const SrvfCurve& source,
-                                   const SrvfCurve& target) const override;
+  RegistrationResult register_pair(const SrvfCurve& source, const SrvfCurve& target) const override;
 
  private:
   Options options_;

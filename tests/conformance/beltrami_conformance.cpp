@@ -35,7 +35,8 @@ Problem make_problem(int rings) {
   p.values.resize(static_cast<Eigen::Index>(p.constrained.size()), 2);
   for (size_t k = 0; k < p.constrained.size(); ++k) {
     const Vec2 v = p.mesh.vertices.row(p.constrained[k]);
-    p.values.row(static_cast<Eigen::Index>(k)) << 2.0 * v.x() + 0.2 * v.y() * v.y(), v.y() + 0.1 * v.x();
+    p.values.row(static_cast<Eigen::Index>(k)) << 2.0 * v.x() + 0.2 * v.y() * v.y(),
+        v.y() + 0.1 * v.x();
   }
   // Move the landmark targets a little (a realistic, non-harmonic constraint).
   const Eigen::Index nb = static_cast<Eigen::Index>(p.mesh.boundary_loop.size());
@@ -82,9 +83,11 @@ TEST_CASE("every Beltrami solver agrees with the reference and reuses its factor
         REQUIRE(mapped.rows() == p.mesh.n_vertices());
         CHECK((mapped - ref).cwiseAbs().maxCoeff() < 1e-7);
         for (size_t k = 0; k < p.constrained.size(); ++k)
-          CHECK((mapped.row(p.constrained[k]) - values->row(static_cast<Eigen::Index>(k))).norm() == 0.0);
+          CHECK((mapped.row(p.constrained[k]) - values->row(static_cast<Eigen::Index>(k))).norm() ==
+                0.0);
       }
-      // The solution with μ reproduces μ where the constraints allow (interior, away from landmarks).
+      // The solution with μ reproduces μ where the constraints allow (interior, away from
+      // landmarks).
       system->solve(p.mu, p.values, mapped);
       CHECK(beltrami_stats(beltrami_coefficient(p.mesh, mapped)).flipped == 0);
     }
@@ -125,8 +128,12 @@ TEST_CASE("lbs_cholmod simplicial and supernodal modes agree", "[beltrami]") {
   YAML::Node simplicial, supernodal;
   simplicial["mode"] = "simplicial";
   supernodal["mode"] = "supernodal";
-  reg.beltrami_solvers.create("lbs_cholmod", simplicial)->prepare(p.mesh, p.constrained)->solve(p.mu, p.values, a);
-  reg.beltrami_solvers.create("lbs_cholmod", supernodal)->prepare(p.mesh, p.constrained)->solve(p.mu, p.values, b);
+  reg.beltrami_solvers.create("lbs_cholmod", simplicial)
+      ->prepare(p.mesh, p.constrained)
+      ->solve(p.mu, p.values, a);
+  reg.beltrami_solvers.create("lbs_cholmod", supernodal)
+      ->prepare(p.mesh, p.constrained)
+      ->solve(p.mu, p.values, b);
   CHECK((a - b).cwiseAbs().maxCoeff() < 1e-10);
   YAML::Node bad;
   bad["mode"] = "cholesky";

@@ -29,7 +29,8 @@ Problem folding_problem(int rings) {
   c.boundary_vertices = p.mesh.boundary_loop;
   c.boundary_targets.resize(static_cast<Eigen::Index>(c.boundary_vertices.size()), 2);
   for (size_t k = 0; k < c.boundary_vertices.size(); ++k)
-    c.boundary_targets.row(static_cast<Eigen::Index>(k)) = p.mesh.vertices.row(c.boundary_vertices[k]);
+    c.boundary_targets.row(static_cast<Eigen::Index>(k)) =
+        p.mesh.vertices.row(c.boundary_vertices[k]);
   c.landmark_vertices = p.mesh.landmark_vertices;
   c.landmark_targets.resize(2, 2);
   c.landmark_targets << 0.75, 0.0, 0.45, 0.02;
@@ -115,7 +116,8 @@ TEST_CASE("correctors reject constraints that do not match the systems", "[overl
   short_targets.landmark_vertices.clear();
   short_targets.landmark_targets.resize(0, 2);
   short_targets.boundary_targets.conservativeResize(3, 2);
-  CHECK_THROWS_WITH(corrector->correct(short_targets, systems), Catch::Contains("boundary targets"));
+  CHECK_THROWS_WITH(corrector->correct(short_targets, systems),
+                    Catch::Contains("boundary targets"));
 }
 
 TEST_CASE("a mapped boundary out of order is reported", "[overlap]") {

@@ -139,8 +139,7 @@ TEST_CASE("every registrar: self-registration gives distance 0 and gamma = id", 
   }
 }
 
-TEST_CASE("every registrar: start shifts in every quarter are found and returned",
-          "[registrar]") {
+TEST_CASE("every registrar: start shifts in every quarter are found and returned", "[registrar]") {
   // Catches: shift not returned, rotation dropped, DP on the unshifted curve, a quarter of the
   // shifts searched. The target is the source's own arc-length polygon rolled by k samples and
   // moved by a similarity, so the exact answer is seed k, θ = -α, γ = id, distance 0.
@@ -227,9 +226,8 @@ TEST_CASE("every registrar: bad inputs are clear InputErrors", "[registrar]") {
   for (const std::string& name : reg.names()) {
     SECTION(name) {
       const auto r = reg.create(name);
-      CHECK_THROWS_WITH(r->register_pair(a, b),
-                        Catch::Contains("same number of samples") && Catch::Contains("64") &&
-                            Catch::Contains("80"));
+      CHECK_THROWS_WITH(r->register_pair(a, b), Catch::Contains("same number of samples") &&
+                                                    Catch::Contains("64") && Catch::Contains("80"));
       CHECK_THROWS_AS(r->register_pair(a, b), InputError);
       CHECK_THROWS_WITH(r->register_pair(tiny, tiny), Catch::Contains("at least 16"));
       CHECK_THROWS_AS(r->register_pair(tiny, tiny), InputError);

@@ -43,10 +43,10 @@ FDAQC_ALWAYS_INLINE void store8i(std::int32_t* p, V8i v) { __builtin_memcpy(p, &
 // one load per tap and vector, no store until the compare). Blocks may run past the last
 // column of the row into padding; those cells are reset after the row. `gram` is padded to
 // row stride ldg ≥ N+16 (zero columns), `table` rows have stride ldt ≥ N+17.
-FDAQC_ALWAYS_INLINE void dp_rows_impl(const float* __restrict gram, int n, int ldg,
-                                      const int* lo, const int* hi, const DpStep* steps,
-                                      int n_steps, const DpTap* taps, float* __restrict table,
-                                      int ldt, std::uint8_t* __restrict arg,
+FDAQC_ALWAYS_INLINE void dp_rows_impl(const float* __restrict gram, int n, int ldg, const int* lo,
+                                      const int* hi, const DpStep* steps, int n_steps,
+                                      const DpTap* taps, float* __restrict table, int ldt,
+                                      std::uint8_t* __restrict arg,
                                       std::int32_t* __restrict argrow) {
   for (int j = 0; j < ldt; ++j) table[j] = kUnreached;
   table[0] = 0.0f;
@@ -72,8 +72,8 @@ FDAQC_ALWAYS_INLINE void dp_rows_impl(const float* __restrict gram, int n, int l
         V8f acc0 = load8(prev + (j0 - b));
         V8f acc1 = load8(prev + (j0 - b + 8));
         for (int p = 0; p < nt; ++p) {
-          const float* g = gram + static_cast<std::ptrdiff_t>(r0 + t[p].dk) * ldg +
-                           (j0 + t[p].dl - b);
+          const float* g =
+              gram + static_cast<std::ptrdiff_t>(r0 + t[p].dk) * ldg + (j0 + t[p].dl - b);
           const float w = t[p].w;
           acc0 += w * load8(g);
           acc1 += w * load8(g + 8);
@@ -92,10 +92,10 @@ FDAQC_ALWAYS_INLINE void dp_rows_impl(const float* __restrict gram, int n, int l
   }
 }
 
-#define FDAQC_DP_ARGS                                                                        \
-  const float* __restrict gram, int n, int ldg, const int* lo, const int* hi,              \
-      const DpStep* steps, int n_steps, const DpTap* taps, float* __restrict table, int ldt, \
-      std::uint8_t* __restrict arg, std::int32_t* __restrict argrow
+#define FDAQC_DP_ARGS                                                                              \
+  const float *__restrict gram, int n, int ldg, const int *lo, const int *hi, const DpStep *steps, \
+      int n_steps, const DpTap *taps, float *__restrict table, int ldt,                            \
+      std::uint8_t *__restrict arg, std::int32_t *__restrict argrow
 #define FDAQC_DP_PASS gram, n, ldg, lo, hi, steps, n_steps, taps, table, ldt, arg, argrow
 
 void dp_rows_default(FDAQC_DP_ARGS) { dp_rows_impl(FDAQC_DP_PASS); }
@@ -147,12 +147,12 @@ DpKernel::DpKernel(int max_step) : max_step_(max_step) {
   }
 }
 
-bool DpKernel::solve(const float* gram, int n, int ld, const DpBand* band,
-                     DpWorkspace& ws, DpPath& path) const {
+bool DpKernel::solve(const float* gram, int n, int ld, const DpBand* band, DpWorkspace& ws,
+                     DpPath& path) const {
   if (n < 2) throw InputError("DpKernel::solve: N must be >= 2, got " + std::to_string(n));
   if (ld < n) throw InputError("DpKernel::solve: row stride smaller than N");
-  if (band && (static_cast<int>(band->lo.size()) != n + 1 ||
-               static_cast<int>(band->hi.size()) != n + 1))
+  if (band &&
+      (static_cast<int>(band->lo.size()) != n + 1 || static_cast<int>(band->hi.size()) != n + 1))
     throw InputError("DpKernel::solve: band must have N+1 rows");
   // Padded copies: gram rows of stride ldg (zero columns past N), table rows of stride ldt.
   const int ldg = n + 16;

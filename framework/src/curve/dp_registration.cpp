@@ -24,8 +24,7 @@ void check_registration_inputs(const SrvfCurve& source, const SrvfCurve& target,
     throw InputError(who + ": SRVF has non-finite values");
 }
 
-DpPairSolver::DpPairSolver(const SrvfCurve& source, const SrvfCurve& target,
-                           const DpKernel& kernel)
+DpPairSolver::DpPairSolver(const SrvfCurve& source, const SrvfCurve& target, const DpKernel& kernel)
     : source_((check_registration_inputs(source, target, "registrar"), source)),
       target_(target),
       kernel_(kernel),

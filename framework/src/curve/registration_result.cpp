@@ -23,8 +23,9 @@ double RegistrationResult::correspondence(double t) const {
 
 Eigen::VectorXd RegistrationResult::correspondence_at_samples() const {
   if (n_samples < 1 || gamma.size() != n_samples + 1)
-    throw InputError("RegistrationResult::correspondence_at_samples: gamma must have "
-                     "n_samples+1 values");
+    throw InputError(
+        "RegistrationResult::correspondence_at_samples: gamma must have "
+        "n_samples+1 values");
   Eigen::VectorXd u(n_samples);
   for (int i = 0; i < n_samples; ++i) {
     const double v = shift + gamma[i];

@@ -109,8 +109,7 @@ SrvfCurve prepare_srvf_curve(const ClosedCurve& curve, int n_samples) {
     throw InputError("prepare_srvf_curve: curve has non-finite coordinates");
   ClosedCurve oriented = curve;
   remove_duplicate_points(oriented);
-  if (oriented.size() < 3)
-    throw InputError("prepare_srvf_curve: fewer than 3 distinct points");
+  if (oriented.size() < 3) throw InputError("prepare_srvf_curve: fewer than 3 distinct points");
   if (signed_area(oriented) == 0.0) throw InputError("prepare_srvf_curve: curve has zero area");
   orient_counter_clockwise(oriented);
 
@@ -124,8 +123,7 @@ SrvfCurve srvf_curve_from_samples(const ClosedCurve& samples) {
                      std::to_string(n_samples));
   if (!samples.points.allFinite())
     throw InputError("srvf_curve_from_samples: non-finite coordinates");
-  if (signed_area(samples) == 0.0)
-    throw InputError("srvf_curve_from_samples: curve has zero area");
+  if (signed_area(samples) == 0.0) throw InputError("srvf_curve_from_samples: curve has zero area");
   SrvfCurve out;
   out.original = samples;
   orient_counter_clockwise(out.original);

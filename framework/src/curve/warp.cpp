@@ -58,11 +58,9 @@ double WarpEvaluator::inner_product(const Eigen::VectorXd& gamma, double shift,
 }
 
 double WarpEvaluator::inner_product_and_gradient(const Eigen::VectorXd& gamma, double shift,
-                                                 double theta, double& d_theta,
-                                                 double& d_shift,
+                                                 double theta, double& d_theta, double& d_shift,
                                                  Eigen::VectorXd& d_gamma) const {
-  if (gamma.size() != n_ + 1)
-    throw InputError("WarpEvaluator: gamma must have N+1 samples");
+  if (gamma.size() != n_ + 1) throw InputError("WarpEvaluator: gamma must have N+1 samples");
   const Complex rot = std::polar(1.0, theta);
   d_gamma.setZero(n_ + 1);
   double f = 0.0, ft = 0.0;

@@ -2,8 +2,6 @@
 
 #include <cmath>
 #include <map>
-#include <memory>
-#include <set>
 #include <sstream>
 
 #include "fdaqc/config/yaml_fields.h"
@@ -509,6 +507,9 @@ Specimen load_specimen(const std::string& spec, const DatasetOptions& options,
   Entry e;
   e.outline = spec;
   e.id = s.selector.empty() ? s.path.stem().string() : s.selector;
+  // IdentiFly/DrawWing files are named <id>.dw.png.
+  if (s.selector.empty() && e.id.size() > 3 && e.id.compare(e.id.size() - 3, 3, ".dw") == 0)
+    e.id.resize(e.id.size() - 3);
   const Kind k = kind_of(s.path, "specimen");
   if (k == Kind::kImage && detail::extension_of(s.path) == "png" && cache.identifly_of(s.path))
     e.landmarks = "identifly";

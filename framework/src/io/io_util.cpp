@@ -105,6 +105,13 @@ std::string extension_of(const std::filesystem::path& path) {
   return lower(e);
 }
 
-std::string quoted(std::string_view s) { return "'" + std::string(s) + "'"; }
+std::string quoted(std::string_view s) {
+  std::string out;
+  out.reserve(s.size() + 2);
+  out.push_back('\'');
+  out.append(s);
+  out.push_back('\'');
+  return out;
+}
 
 }  // namespace fdaqc::io::detail

@@ -35,6 +35,8 @@ bool split_keyword(std::string_view line, std::string& key, std::string& value) 
 enum class Block { kNone, kLandmarks, kCurve, kOutline, kRadii };
 
 struct Parser {
+  Parser(const std::string& n, const TpsReadOptions& o) : name(n), options(o) {}
+
   const std::string& name;
   const TpsReadOptions& options;
   std::vector<TpsRecord> records;
@@ -291,7 +293,7 @@ std::string number(double v) {
 std::vector<TpsRecord> parse_tps(std::istream& in, const std::string& name,
                                  const TpsReadOptions& options) {
   config::validate_options(options);
-  Parser parser{name, options, {}};
+  Parser parser(name, options);
   parser.run(in);
   return std::move(parser.records);
 }

@@ -10,7 +10,8 @@
 
 namespace fdaqc {
 
-Eigen::VectorXd signed_face_areas(const Points2& v, const Eigen::Matrix<int, Eigen::Dynamic, 3>& f) {
+Eigen::VectorXd signed_face_areas(const Points2& v,
+                                  const Eigen::Matrix<int, Eigen::Dynamic, 3>& f) {
   Eigen::VectorXd areas(f.rows());
   for (Eigen::Index t = 0; t < f.rows(); ++t) {
     const Vec2 a = v.row(f(t, 0)), b = v.row(f(t, 1)), c = v.row(f(t, 2));

@@ -35,15 +35,18 @@ TopologyReport check_topology(const TriMesh& mesh) {
   for (Eigen::Index t = 0; t < mesh.n_faces(); ++t) {
     bool ok = true;
     for (int a = 0; a < 3; ++a) ok &= mesh.faces(t, a) >= 0 && mesh.faces(t, a) < mesh.n_vertices();
-    if (!ok || !om.add_face(vh[mesh.faces(t, 0)], vh[mesh.faces(t, 1)], vh[mesh.faces(t, 2)]).is_valid())
+    if (!ok ||
+        !om.add_face(vh[mesh.faces(t, 0)], vh[mesh.faces(t, 1)], vh[mesh.faces(t, 2)]).is_valid())
       r.manifold = false;
   }
   r.n_vertices = static_cast<int>(om.n_vertices());
   r.n_edges = static_cast<int>(om.n_edges());
   r.n_faces = static_cast<int>(om.n_faces());
   for (auto v : om.vertices()) {
-    if (om.is_isolated(v)) ++r.n_isolated_vertices;
-    else if (!om.is_manifold(v)) r.manifold = false;
+    if (om.is_isolated(v))
+      ++r.n_isolated_vertices;
+    else if (!om.is_manifold(v))
+      r.manifold = false;
   }
   std::vector<char> seen(om.n_halfedges(), 0);
   for (auto h : om.halfedges()) {
@@ -59,8 +62,8 @@ TopologyReport check_topology(const TriMesh& mesh) {
   return r;
 }
 
-void write_mesh_file(const std::filesystem::path& path, const TriMesh& mesh, const Points2* positions,
-                     const std::vector<FaceField>& fields) {
+void write_mesh_file(const std::filesystem::path& path, const TriMesh& mesh,
+                     const Points2* positions, const std::vector<FaceField>& fields) {
   const Points2& p = positions ? *positions : mesh.vertices;
   if (p.rows() != mesh.n_vertices())
     throw InputError("write_mesh_file: positions have " + std::to_string(p.rows()) +
@@ -72,12 +75,14 @@ void write_mesh_file(const std::filesystem::path& path, const TriMesh& mesh, con
                        std::to_string(mesh.n_faces()) + " faces");
     bool ident = !name.empty() && !std::isdigit(static_cast<unsigned char>(name[0]));
     for (char c : name) ident &= std::isalnum(static_cast<unsigned char>(c)) || c == '_';
-    if (!ident) throw InputError("write_mesh_file: face field name '" + name + "' is not an identifier");
+    if (!ident)
+      throw InputError("write_mesh_file: face field name '" + name + "' is not an identifier");
   }
   std::string ext = path.extension().string();
   for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   if (ext != ".obj" && ext != ".off" && ext != ".ply")
-    throw IOError("write_mesh_file: " + path.string() + ": unknown mesh format (use .obj, .off or .ply)");
+    throw IOError("write_mesh_file: " + path.string() +
+                  ": unknown mesh format (use .obj, .off or .ply)");
   const std::filesystem::path tmp = path.string() + ".tmp";
   {
     std::ofstream out(tmp);
@@ -88,12 +93,14 @@ void write_mesh_file(const std::filesystem::path& path, const TriMesh& mesh, con
       out << "# fdaqc mesh, " << nv << " vertices, " << nf << " faces (OBJ indices are 1-based)\n";
       for (Eigen::Index v = 0; v < nv; ++v) out << "v " << p(v, 0) << ' ' << p(v, 1) << " 0\n";
       for (Eigen::Index t = 0; t < nf; ++t)
-        out << "f " << mesh.faces(t, 0) + 1 << ' ' << mesh.faces(t, 1) + 1 << ' ' << mesh.faces(t, 2) + 1 << '\n';
+        out << "f " << mesh.faces(t, 0) + 1 << ' ' << mesh.faces(t, 1) + 1 << ' '
+            << mesh.faces(t, 2) + 1 << '\n';
     } else if (ext == ".off") {
       out << "OFF\n" << nv << ' ' << nf << " 0\n";
       for (Eigen::Index v = 0; v < nv; ++v) out << p(v, 0) << ' ' << p(v, 1) << " 0\n";
       for (Eigen::Index t = 0; t < nf; ++t)
-        out << "3 " << mesh.faces(t, 0) << ' ' << mesh.faces(t, 1) << ' ' << mesh.faces(t, 2) << '\n';
+        out << "3 " << mesh.faces(t, 0) << ' ' << mesh.faces(t, 1) << ' ' << mesh.faces(t, 2)
+            << '\n';
     } else {
       out << "ply\nformat ascii 1.0\ncomment fdaqc mesh\nelement vertex " << nv
           << "\nproperty double x\nproperty double y\nproperty double z\nelement face " << nf

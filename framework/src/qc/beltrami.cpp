@@ -8,8 +8,8 @@
 namespace fdaqc {
 
 void beltrami_coefficient(const FaceGradients& g,
-                          const Eigen::Matrix<int, Eigen::Dynamic, 3>& faces,
-                          const Points2& mapped, BeltramiField& mu) {
+                          const Eigen::Matrix<int, Eigen::Dynamic, 3>& faces, const Points2& mapped,
+                          BeltramiField& mu) {
   mu.resize(faces.rows());
   for (Eigen::Index t = 0; t < faces.rows(); ++t) {
     Complex fx(0.0, 0.0), fy(0.0, 0.0);

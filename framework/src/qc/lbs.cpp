@@ -130,8 +130,10 @@ LbsAssembly::LbsAssembly(const TriMesh& mesh, const std::vector<int>& constraine
       if (ra < 0) continue;
       for (int b = 0; b < 3; ++b) {
         const int cb = slot[faces_(t, b)];
-        if (cb >= 0) tii.emplace_back(ra, cb, 1.0);
-        else tic.emplace_back(ra, -(cb + 2), 1.0);
+        if (cb >= 0)
+          tii.emplace_back(ra, cb, 1.0);
+        else
+          tic.emplace_back(ra, -(cb + 2), 1.0);
       }
     }
   kii_.resize(ni, ni);
@@ -172,8 +174,10 @@ void LbsAssembly::fill(TensorOf tensor) {
     element_stiffness(gradients_, t, areas_[t], tensor(t), k);
     for (int e = 0; e < 9; ++e) {
       const int d = dest_(t, e);
-      if (d >= 0) vii[d] += k[e];
-      else if (d <= -2) vic[-(d + 2)] += k[e];
+      if (d >= 0)
+        vii[d] += k[e];
+      else if (d <= -2)
+        vic[-(d + 2)] += k[e];
     }
   }
 }
@@ -187,7 +191,8 @@ void LbsAssembly::refill_zero() {
   fill([](Eigen::Index) { return BeltramiTensor{}; });
 }
 
-void LbsAssembly::right_hand_side(const Points2& g, Eigen::Matrix<double, Eigen::Dynamic, 2>& rhs) const {
+void LbsAssembly::right_hand_side(const Points2& g,
+                                  Eigen::Matrix<double, Eigen::Dynamic, 2>& rhs) const {
   if (g.rows() != n_constrained())
     throw InputError("LBS: constrained_values has " + std::to_string(g.rows()) +
                      " rows, expected " + std::to_string(n_constrained()));
@@ -200,7 +205,8 @@ void LbsAssembly::right_hand_side(const Points2& g, Eigen::Matrix<double, Eigen:
 void LbsAssembly::scatter(const Eigen::Matrix<double, Eigen::Dynamic, 2>& x, const Points2& g,
                           Points2& mapped) const {
   mapped.resize(n_vertices_, 2);
-  for (size_t k = 0; k < free_.size(); ++k) mapped.row(free_[k]) = x.row(static_cast<Eigen::Index>(k));
+  for (size_t k = 0; k < free_.size(); ++k)
+    mapped.row(free_[k]) = x.row(static_cast<Eigen::Index>(k));
   for (size_t k = 0; k < constrained_.size(); ++k)
     mapped.row(constrained_[k]) = g.row(static_cast<Eigen::Index>(k));
 }

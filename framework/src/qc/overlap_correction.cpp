@@ -56,11 +56,14 @@ void summarize_map(const MapConstraints& c, LbsSystems& systems, MapResult& r) {
   r.landmark_residuals.resize(static_cast<Eigen::Index>(c.landmark_vertices.size()));
   for (size_t k = 0; k < c.landmark_vertices.size(); ++k) {
     const auto ki = static_cast<Eigen::Index>(k);
-    r.landmark_residuals[ki] = (r.mapped.row(c.landmark_vertices[k]) - c.landmark_targets.row(ki)).norm();
+    r.landmark_residuals[ki] =
+        (r.mapped.row(c.landmark_vertices[k]) - c.landmark_targets.row(ki)).norm();
   }
-  const std::vector<int>& loop = mesh.boundary_loop.empty() ? c.boundary_vertices : mesh.boundary_loop;
+  const std::vector<int>& loop =
+      mesh.boundary_loop.empty() ? c.boundary_vertices : mesh.boundary_loop;
   Points2 image(static_cast<Eigen::Index>(loop.size()), 2);
-  for (size_t k = 0; k < loop.size(); ++k) image.row(static_cast<Eigen::Index>(k)) = r.mapped.row(loop[k]);
+  for (size_t k = 0; k < loop.size(); ++k)
+    image.row(static_cast<Eigen::Index>(k)) = r.mapped.row(loop[k]);
   r.boundary_in_order = is_simple_ccw_polygon(image);
 }
 
@@ -81,8 +84,9 @@ MapResult correct_overlaps(const MapConstraints& c, LbsSystems& systems,
                            const CorrectionSettings& settings) {
   if (c.boundary_vertices != systems.boundary_vertices() ||
       c.landmark_vertices != systems.landmark_vertices())
-    throw InputError("correct_overlaps: the constraints' vertex sets differ from the prepared "
-                     "LbsSystems' (boundary then landmark vertices must match)");
+    throw InputError(
+        "correct_overlaps: the constraints' vertex sets differ from the prepared "
+        "LbsSystems' (boundary then landmark vertices must match)");
   const Points2 values = stacked_targets(c);
   MapResult r;
   bool converged = true;
@@ -112,8 +116,7 @@ MapResult correct_overlaps(const MapConstraints& c, LbsSystems& systems,
       // Paper §3.1: relax to soft landmarks with the latest truncated μ of the last
       // landmark-matching map.
       truncate_beltrami(r.mu, settings.delta, settings.smooth, mu_solve);
-      if (systems.boundary_only().solve(mu_solve, c.boundary_targets, r.mapped) !=
-          Status::kSuccess)
+      if (systems.boundary_only().solve(mu_solve, c.boundary_targets, r.mapped) != Status::kSuccess)
         converged = false;
       summarize_map(c, systems, r);
       r.log.push_back(log_entry(r.iterations + 1, r));
@@ -128,8 +131,9 @@ MapResult correct_overlaps(const MapConstraints& c, LbsSystems& systems,
     << r.flipped_faces << " flipped face(s)";
   if (r.branch == "fallback_soft_landmarks") {
     r.status = Status::kFallback;
-    m << ", landmark residual max " << (r.landmark_residuals.size() ? r.landmark_residuals.maxCoeff() : 0.0)
-      << " mean " << (r.landmark_residuals.size() ? r.landmark_residuals.mean() : 0.0);
+    m << ", landmark residual max "
+      << (r.landmark_residuals.size() ? r.landmark_residuals.maxCoeff() : 0.0) << " mean "
+      << (r.landmark_residuals.size() ? r.landmark_residuals.mean() : 0.0);
   } else if (r.flipped_faces > 0) {
     r.status = Status::kNoConvergence;
   }

@@ -17,7 +17,8 @@ std::vector<float> gram(const std::vector<Complex>& z1, const std::vector<Comple
   const int n = static_cast<int>(z1.size());
   std::vector<float> g(n * n);
   for (int k = 0; k < n; ++k)
-    for (int l = 0; l < n; ++l) g[k * n + l] = static_cast<float>((std::conj(z1[k]) * z2[l]).real());
+    for (int l = 0; l < n; ++l)
+      g[k * n + l] = static_cast<float>((std::conj(z1[k]) * z2[l]).real());
   return g;
 }
 
@@ -156,12 +157,18 @@ TEST_CASE("WarpEvaluator gradient matches finite differences", "[curve]") {
   const double f = eval.inner_product_and_gradient(g, m, th, dth, dm, dg);
   CHECK(f == Approx(eval.inner_product(g, m, th)).epsilon(1e-12));
   const double h = 1e-7;
-  CHECK(dth == Approx((eval.inner_product(g, m, th + h) - eval.inner_product(g, m, th - h)) / (2 * h)).epsilon(1e-5));
-  CHECK(dm == Approx((eval.inner_product(g, m + h, th) - eval.inner_product(g, m - h, th)) / (2 * h)).epsilon(1e-4));
+  CHECK(dth ==
+        Approx((eval.inner_product(g, m, th + h) - eval.inner_product(g, m, th - h)) / (2 * h))
+            .epsilon(1e-5));
+  CHECK(dm ==
+        Approx((eval.inner_product(g, m + h, th) - eval.inner_product(g, m - h, th)) / (2 * h))
+            .epsilon(1e-4));
   for (int i = 1; i < n; i += 5) {
     Eigen::VectorXd gp = g, gm = g;
     gp[i] += h;
     gm[i] -= h;
-    CHECK(dg[i] == Approx((eval.inner_product(gp, m, th) - eval.inner_product(gm, m, th)) / (2 * h)).epsilon(1e-4).margin(1e-7));
+    CHECK(dg[i] == Approx((eval.inner_product(gp, m, th) - eval.inner_product(gm, m, th)) / (2 * h))
+                       .epsilon(1e-4)
+                       .margin(1e-7));
   }
 }

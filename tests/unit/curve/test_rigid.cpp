@@ -34,7 +34,8 @@ TEST_CASE("rigid shift table equals a brute-force rotation fit at every shift", 
     auto value = [&](double th) {
       const Complex r = std::polar(1.0, th);
       double v = 0.0;
-      for (int k = 0; k < n; ++k) v += (std::conj(a.q_complex[k]) * r * b.q_complex[(k + s) % n]).real();
+      for (int k = 0; k < n; ++k)
+        v += (std::conj(a.q_complex[k]) * r * b.q_complex[(k + s) % n]).real();
       return v / n;
     };
     double best = -1e9;

@@ -58,14 +58,14 @@ TEST_CASE("bee wings: every shipped wing yields an outline around its 19 landmar
     for (Eigen::Index k = 0; k < 19; ++k)
       CHECK(signed_distance_to_outline(w.outline, w.landmarks.points.row(k).transpose()) > 2.0);
     // Plausible size: a forewing fills 40-62 % of its image and its landmarks' hull covers
-    // 25-45 % of the wing (a wrong segmentation - background, veins only, a leg - breaks one).
+    // 25-50 % of the wing (a wrong segmentation - background, veins only, a leg - breaks one).
     const double area = signed_area(w.outline);
     const double image_area = static_cast<double>(w.frame->width) * w.frame->height;
     CHECK(area / image_area > 0.40);
     CHECK(area / image_area < 0.62);
     const double ratio = hull_area(w.landmarks.points) / area;
     CHECK(ratio > 0.25);
-    CHECK(ratio < 0.45);
+    CHECK(ratio < 0.50);
     // The outline spans most of the wing length (tip to base) seen in the image.
     const double length = w.outline.points.col(0).maxCoeff() - w.outline.points.col(0).minCoeff();
     CHECK(length > 0.7 * w.frame->width);

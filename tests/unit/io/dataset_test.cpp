@@ -6,6 +6,7 @@
 #include <set>
 
 #include "../../test_support.h"
+#include "fdaqc/config/yaml_fields.h"
 #include "fdaqc/core/errors.h"
 #include "fdaqc/io/dataset.h"
 #include "fdaqc/io/image.h"
@@ -134,7 +135,8 @@ TEST_CASE("manifest: errors name the manifest, the line and the specimen", "[io]
     return s;
   }());
   write_text(dir.path(), "lm_out.csv", "c,500,500\n");
-  write_text(dir.path(), "lm1.csv", "c,50,50\nd,50,50,51,51\n");
+  write_text(dir.path(), "lm1.csv", "c,50,50\n");
+  write_text(dir.path(), "lm2.csv", "d,50,50,51,51\n");
   auto msg = [&](const std::string& rows) {
     const auto m = write_text(dir.path(), "m.csv", rows);
     try {
@@ -170,7 +172,7 @@ TEST_CASE("manifest: errors name the manifest, the line and the specimen", "[io]
   CHECK_THAT(msg("id,outline,landmarks\nc,c.csv,lm_out.csv\n"), Contains("m.csv:2: specimen 'c'") &&
                                                                     Contains("landmark index 0") &&
                                                                     Contains("outside"));
-  CHECK_THAT(msg("id,outline,landmarks\nc,c.csv,lm1.csv\nd,c.csv,lm1.csv\n"),
+  CHECK_THAT(msg("id,outline,landmarks\nc,c.csv,lm1.csv\nd,c.csv,lm2.csv\n"),
              Contains("m.csv:3: specimen 'd'") &&
                  Contains("has 2 landmarks but specimen 'c' (line 2) has 1"));
   CHECK_THAT(msg("id,outline,landmarks\nc,c.csv,identifly\n"),
@@ -231,4 +233,34 @@ TEST_CASE("shipped collections load: Kew leaves, MPEG-7, Momocs", "[io]") {
   const auto direct = load_specimen(test::source_path("data/mpeg7/images/apple-1.png").string());
   CHECK(direct.id == "apple-1");
   CHECK(direct.landmarks.size() == 0);
+}
+
+TEST_CASE("dataset options: one field list for YAML, defaults and errors", "[io]") {
+  const YAML::Node node = YAML::Load(
+      "image: {preset: bee_wing, smooth_radius: 12}\n"
+      "landmarks: {near_boundary: move_inside, min_boundary_distance: 1.5}\n"
+      "image_resolution: ignore\n");
+  const auto o = config::read_options<DatasetOptions>(node, "run.yaml", "dataset");
+  CHECK(o.image.preset == "bee_wing");
+  CHECK(o.image.smooth_radius == 12);
+  CHECK(o.landmarks.near_boundary == "move_inside");
+  CHECK(o.image_resolution == "ignore");
+  CHECK(o.min_outline_points == 16);
+  const YAML::Node written = config::write_options(o);
+  CHECK(written["image"]["threshold"].as<std::string>() == "otsu");
+  CHECK(written["tps"]["missing"].as<std::string>() == "negative");
+  CHECK_THAT(message_of<ConfigError>([] {
+               config::read_options<DatasetOptions>(YAML::Load("image: {treshold: otsu}"),
+                                                    "run.yaml", "dataset");
+             }),
+             Contains("run.yaml") && Contains("treshold"));
+  CHECK_THAT(message_of<ConfigError>([] {
+               config::read_options<DatasetOptions>(YAML::Load("image: {polarity: up}"), "run.yaml",
+                                                    "dataset");
+             }),
+             Contains("dataset.image.polarity") && Contains("auto, dark, light"));
+  bool has_doc = false;
+  for (const auto& d : config::describe_options<DatasetOptions>())
+    has_doc |= d.name == "image.smooth_radius" && d.default_value == "0";
+  CHECK(has_doc);
 }

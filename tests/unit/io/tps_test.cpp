@@ -51,7 +51,8 @@ TEST_CASE("TPS: the shipped honey bee forewing file", "[io]") {
   CHECK(unscaled[0].landmarks.points(35, 0) == 633.0);
   CHECK(unscaled[0].landmarks.points(35, 1) == 1315.0);
   CHECK_FALSE(unscaled[0].scale_applied);
-  CHECK(&find_tps_record(records, "50", path.string()) == &records[50]);
+  // A selector matches ID= first (the file's IDs do not follow the record order exactly).
+  CHECK(find_tps_record(records, "50", path.string()).id == "50");
 }
 
 TEST_CASE("TPS: grammar corners", "[io]") {

@@ -82,6 +82,7 @@ TEST_CASE("mesh files are written atomically with per-face fields in PLY", "[mes
   CHECK_THAT(s.str(), Catch::Contains("element face " + std::to_string(m.n_faces())) &&
                           Catch::Contains("property double abs_mu"));
   CHECK_THROWS_AS(write_mesh_file(dir.path() / "m.stl", m), IOError);
-  CHECK_THROWS_WITH(write_mesh_file(dir.path() / "x.ply", m, nullptr, {{"abs_mu", Eigen::VectorXd(2)}}),
-                    Catch::Contains("face field 'abs_mu'"));
+  CHECK_THROWS_WITH(
+      write_mesh_file(dir.path() / "x.ply", m, nullptr, {{"abs_mu", Eigen::VectorXd(2)}}),
+      Catch::Contains("face field 'abs_mu'"));
 }

@@ -153,12 +153,14 @@ TEST_CASE("LBS driven by a smooth mu reproduces it, error shrinking under refine
     const TriMesh m = disk_mesh(rings);
     BeltramiField mu(m.n_faces());
     for (Eigen::Index t = 0; t < m.n_faces(); ++t) {
-      const Eigen::Vector2d g =
-          (m.vertices.row(m.faces(t, 0)) + m.vertices.row(m.faces(t, 1)) + m.vertices.row(m.faces(t, 2))) / 3.0;
+      const Eigen::Vector2d g = (m.vertices.row(m.faces(t, 0)) + m.vertices.row(m.faces(t, 1)) +
+                                 m.vertices.row(m.faces(t, 2))) /
+                                3.0;
       mu[t] = 2.0 * c * std::conj(Complex(g.x(), g.y()));
     }
     const Points2 exact = apply(m, f);
-    const Points2 mapped = solve_reference(m, m.boundary_loop, mu, values_of(exact, m.boundary_loop));
+    const Points2 mapped =
+        solve_reference(m, m.boundary_loop, mu, values_of(exact, m.boundary_loop));
     const BeltramiField got = beltrami_coefficient(m, mapped);
     const double mu_error = (got - mu).cwiseAbs().mean();
     const double map_error = (mapped - exact).rowwise().norm().maxCoeff();

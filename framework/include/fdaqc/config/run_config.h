@@ -42,10 +42,26 @@ struct InspectOptions {
   }
 };
 
+/// Options of the `analyze` task (paper §3.3, SPEC §7).
+struct AnalysisOptions {
+  int beta_steps = 100;       ///< β = k / beta_steps, k = 0..beta_steps
+  int permutations = 999;     ///< PERMANOVA label permutations (0 = no test)
+  bool figures = true;        ///< β-sweep and MDS figures
+  template <class V>
+  void visit(V& v) {
+    v.field("beta_steps", beta_steps, "β grid: k / beta_steps for k = 0..beta_steps",
+            config::Range{1, 100000});
+    v.field("permutations", permutations, "PERMANOVA permutations (0 = no test)",
+            config::Range{0, 10000000});
+    v.field("figures", figures, "write the β-sweep and MDS figures");
+  }
+};
+
 struct RunConfig {
   std::string task = "inspect";  ///< inspect | map | morph | analyze
   DatasetConfig dataset;
   InspectOptions inspect;
+  AnalysisOptions analysis;
   config::PluginSlot registrar{"shift_sparse_dp", {}, {}, "registrar"};
   config::PluginSlot mesher{"distmesh", {}, {}, "mesher"};
   config::PluginSlot beltrami_solver{"lbs_cholmod", {}, {}, "beltrami_solver"};
@@ -60,6 +76,7 @@ struct RunConfig {
     v.choice("task", task, "what the run does", {"inspect", "map", "morph", "analyze"});
     v.field("dataset", dataset, "the collection to load");
     v.field("inspect", inspect, "options of the inspect task");
+    v.field("analysis", analysis, "options of the analyze task");
     v.field("registrar", registrar, "boundary registrar plugin (fdaqc plugins)");
     v.field("mesher", mesher, "mesher plugin");
     v.field("beltrami_solver", beltrami_solver, "Linear Beltrami Solver plugin");

@@ -52,10 +52,10 @@ struct DpPath {
 /// Scratch memory of one DP solve; reuse it across solves in one thread (no allocation once
 /// it has grown to the largest N).
 struct DpWorkspace {
-  std::vector<float> gram;          ///< N rows of stride N+16: padded copy of the Gram matrix
-  std::vector<float> table;         ///< (N+1) rows of stride N+17: the DP values
-  std::vector<std::uint8_t> arg;    ///< (N+1)×(N+1) chosen step index
-  std::vector<std::int32_t> argrow; ///< one row of chosen steps
+  std::vector<float> gram;           ///< N rows of stride N+16: padded copy of the Gram matrix
+  std::vector<float> table;          ///< (N+1) rows of stride N+17: the DP values
+  std::vector<std::uint8_t> arg;     ///< (N+1)×(N+1) chosen step index
+  std::vector<std::int32_t> argrow;  ///< one row of chosen steps
 };
 
 class DpKernel {

@@ -26,7 +26,7 @@ void check_registration_inputs(const SrvfCurve& source, const SrvfCurve& target,
 struct SeedCandidate {
   int seed = 0;
   double theta = 0.0;
-  Eigen::VectorXd gamma;  ///< N+1 samples
+  Eigen::VectorXd gamma;                                    ///< N+1 samples
   double score = -std::numeric_limits<double>::infinity();  ///< exact F (one SRVF model)
   bool valid() const { return gamma.size() > 0; }
 };
@@ -64,7 +64,7 @@ class DpPairSolver {
   int n_;
   RigidShiftTable rigid_;
   WarpEvaluator evaluator_;
-  std::vector<float> gram_;     ///< N×N row-major
+  std::vector<float> gram_;  ///< N×N row-major
   std::vector<float> rot_x_, rot_y_;
   DpWorkspace workspace_;
   DpPath path_;

@@ -26,11 +26,11 @@ int project_to_closed(Points2& q, double tolerance = 1e-12, int max_iterations =
 /// A shape prepared for registration: resampled, translated to centroid 0, scaled to unit
 /// length (pre-shape), its SRVF and cached values the registrars reuse across pairs.
 struct SrvfCurve {
-  ClosedCurve preshape;     ///< #N by 2, unit length, centroid at 0, CCW, arc-length samples
-  Points2 q;                ///< #N by 2 SRVF of `preshape` (||q||² = 1)
-  ClosedCurve original;     ///< the resampled curve in the input's own units
-  double length = 0.0;      ///< perimeter of `original`
-  Vec2 centroid = Vec2::Zero();  ///< vertex centroid removed from `original`
+  ClosedCurve preshape;            ///< #N by 2, unit length, centroid at 0, CCW, arc-length samples
+  Points2 q;                       ///< #N by 2 SRVF of `preshape` (||q||² = 1)
+  ClosedCurve original;            ///< the resampled curve in the input's own units
+  double length = 0.0;             ///< perimeter of `original`
+  Vec2 centroid = Vec2::Zero();    ///< vertex centroid removed from `original`
   std::vector<Complex> q_complex;  ///< z_i as complex numbers x + iy
   std::vector<Complex> q_fft;      ///< forward FFT of q_complex (cached for the rigid table)
 

@@ -30,7 +30,8 @@ struct TopologyReport {
   bool manifold = true;          ///< every face accepted and no complex vertex
   /// A topological disk: manifold, one boundary loop, χ = 1, no isolated vertex.
   bool is_disk() const {
-    return manifold && n_boundary_loops == 1 && euler_characteristic == 1 && n_isolated_vertices == 0;
+    return manifold && n_boundary_loops == 1 && euler_characteristic == 1 &&
+           n_isolated_vertices == 0;
   }
 };
 /// Never throws for a bad mesh: problems are reported in the TopologyReport.

@@ -20,8 +20,8 @@ BeltramiField beltrami_coefficient(const TriMesh& source, const Points2& mapped)
 /// Same with precomputed source gradients (#F by 6, mesh/geometry.h); allocation-free apart from
 /// resizing `mu` to #F.
 void beltrami_coefficient(const FaceGradients& gradients,
-                          const Eigen::Matrix<int, Eigen::Dynamic, 3>& faces,
-                          const Points2& mapped, BeltramiField& mu);
+                          const Eigen::Matrix<int, Eigen::Dynamic, 3>& faces, const Points2& mapped,
+                          BeltramiField& mu);
 
 /// Summary of a μ field: flipped = faces with is_flipped(μ); max_abs over finite μ; mean_abs
 /// counts non-finite μ as |μ| = 1 (SPEC §5).

@@ -61,7 +61,8 @@ class LbsAssembly {
 
   /// rhs = -K_IC g (#I by 2) for the constrained values g (#C by 2). Throws InputError on a
   /// size mismatch or non-finite values. rhs must already be #I by 2 to avoid allocation.
-  void right_hand_side(const Points2& constrained_values, Eigen::Matrix<double, Eigen::Dynamic, 2>& rhs) const;
+  void right_hand_side(const Points2& constrained_values,
+                       Eigen::Matrix<double, Eigen::Dynamic, 2>& rhs) const;
 
   /// mapped (#V by 2) from the free solution (#I by 2) and the constrained values (#C by 2).
   void scatter(const Eigen::Matrix<double, Eigen::Dynamic, 2>& free_solution,

@@ -15,10 +15,10 @@ void truncate_beltrami(const BeltramiField& mu, double delta, bool smooth, Beltr
 
 /// Settings of the shared correction loop.
 struct CorrectionSettings {
-  int max_iterations = 100;       ///< hard re-solves after the first μ = 0 solve (0 = none)
-  double delta = 0.9;             ///< truncation level δ
-  bool smooth = true;             ///< mean-|μ| smoothing after truncation
-  bool soft_fallback = true;      ///< boundary-only solve if overlaps remain at the cap
+  int max_iterations = 100;              ///< hard re-solves after the first μ = 0 solve (0 = none)
+  double delta = 0.9;                    ///< truncation level δ
+  bool smooth = true;                    ///< mean-|μ| smoothing after truncation
+  bool soft_fallback = true;             ///< boundary-only solve if overlaps remain at the cap
   std::string name = "truncate_smooth";  ///< corrector name for messages
 };
 
