@@ -11,5 +11,7 @@ void add_run_command(CLI::App& app);
 void add_inspect_command(CLI::App& app);
 void add_analyze_command(CLI::App& app);
 void add_merge_command(CLI::App& app);
+void add_register_command(CLI::App& app);
+void add_map_command(CLI::App& app);
 
 }  // namespace fdaqc::cli

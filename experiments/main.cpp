@@ -14,6 +14,8 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("fdaqc ") + FDAQC_VERSION_STRING);
   fdaqc::cli::add_run_command(app);
   fdaqc::cli::add_inspect_command(app);
+  fdaqc::cli::add_register_command(app);
+  fdaqc::cli::add_map_command(app);
   fdaqc::cli::add_analyze_command(app);
   fdaqc::cli::add_merge_command(app);
   fdaqc::cli::add_plugins_command(app);

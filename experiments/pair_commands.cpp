@@ -1,0 +1,208 @@
+// `fdaqc register SOURCE TARGET` and `fdaqc map SOURCE TARGET`: one pair, from outline files,
+// images or `manifest.csv#id`.
+#include <cmath>
+#include <iostream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "commands.h"
+#include "fdaqc/config/yaml_fields.h"
+#include "fdaqc/core/atomic_file.h"
+#include "fdaqc/core/errors.h"
+#include "fdaqc/io/dataset.h"
+#include "fdaqc/mesh/openmesh_adapter.h"
+#include "fdaqc/pipeline/figures.h"
+#include "fdaqc/pipeline/map_pair.h"
+#include "fdaqc/pipeline/resolve.h"
+#include "fdaqc/pipeline/run_folder.h"
+#include "plugins/register_builtin.h"
+#include "run_support.h"
+
+namespace fdaqc::cli {
+
+namespace {
+
+struct PairRequest {
+  std::string source, target, config, registrar, out;
+  std::vector<std::string> sets;
+  bool json = false;
+};
+
+LoadedConfig pair_config(const PairRequest& r) {
+  std::vector<std::string> sets;
+  if (!r.registrar.empty()) sets.push_back("registrar.type=" + r.registrar);
+  sets.insert(sets.end(), r.sets.begin(), r.sets.end());
+  return r.config.empty() ? parse_run_config("", "<command line>", ".", sets)
+                          : load_run_config(r.config, sets);
+}
+
+double ms_since(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
+}
+
+std::string num(double x) { return config::shortest_double(x); }
+
+}  // namespace
+
+void add_register_command(CLI::App& app) {
+  auto* cmd = app.add_subcommand("register", "Elastic (SRVF) registration of two outlines");
+  static PairRequest r;
+  cmd->add_option("source", r.source, "Outline file, image, or manifest.csv#id")->required();
+  cmd->add_option("target", r.target, "Outline file, image, or manifest.csv#id")->required();
+  cmd->add_option("--registrar", r.registrar, "Registrar plugin (default shift_sparse_dp)");
+  cmd->add_option("--config", r.config, "Config to take the registrar and dataset options from")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--set", r.sets, "Override a config key, e.g. registrar.params.max_step=4")
+      ->take_all();
+  cmd->add_flag("--json", r.json, "Print one JSON object");
+  cmd->add_option("--out", r.out, "Folder for the correspondence figure and CSV");
+  cmd->callback([] {
+    const LoadedConfig loaded = pair_config(r);
+    const ResolvedPipeline pipeline = resolve_pipeline(loaded, builtin_registries());
+    const int n = loaded.config.dataset.n_samples;
+    const Specimen a = io::load_specimen(r.source, loaded.config.dataset.loading);
+    const Specimen b = io::load_specimen(r.target, loaded.config.dataset.loading);
+    const SrvfCurve ca = prepare_srvf_curve(a.outline, n);
+    const SrvfCurve cb = prepare_srvf_curve(b.outline, n);
+    const auto start = std::chrono::steady_clock::now();
+    const RegistrationResult res = pipeline.registrar->register_pair(ca, cb);
+    const double ms = ms_since(start);
+    const Points2 matched = boundary_targets(res, cb);
+    const Eigen::VectorXd u = res.correspondence_at_samples();
+    if (r.json) {
+      nlohmann::json j;
+      j["registrar"] = loaded.config.registrar.type;
+      j["source"] = a.id;
+      j["target"] = b.id;
+      j["n_samples"] = n;
+      j["shift"] = res.shift;
+      j["shift_samples"] = res.shift_samples;
+      j["rotation_deg"] = res.rotation * 180.0 / M_PI;
+      j["inner_product"] = res.inner_product;
+      j["distance"] = res.distance;
+      j["status"] = to_string(res.status);
+      j["time_ms"] = ms;
+      nlohmann::json corr = nlohmann::json::array();
+      for (int i = 0; i < n; ++i)
+        corr.push_back({{"t", static_cast<double>(i) / n},
+                        {"u", u(i)},
+                        {"source", {ca.original.points(i, 0), ca.original.points(i, 1)}},
+                        {"target", {matched(i, 0), matched(i, 1)}}});
+      j["correspondence"] = corr;
+      std::cout << j.dump(2) << "\n";
+    } else {
+      std::cout << "registrar      " << loaded.config.registrar.type << "\n"
+                << "source/target  " << a.id << " -> " << b.id << " (" << n << " samples)\n"
+                << "distance       " << num(res.distance) << " rad (inner product "
+                << num(res.inner_product) << ")\n"
+                << "shift          " << res.shift_samples << " samples (" << num(res.shift) << ")\n"
+                << "rotation       " << num(res.rotation * 180.0 / M_PI) << " deg\n"
+                << "status         " << to_string(res.status) << "\n"
+                << "time           " << num(std::round(ms * 1000) / 1000) << " ms\n";
+    }
+    if (!r.out.empty()) {
+      RunFolder folder(r.out);
+      folder.write_resolved_config(pipeline.resolved);
+      std::ostringstream csv;
+      csv << "i,t,u,source_x,source_y,target_x,target_y\n";
+      for (int i = 0; i < n; ++i)
+        csv << i << "," << num(static_cast<double>(i) / n) << "," << num(u(i)) << ","
+            << num(ca.original.points(i, 0)) << "," << num(ca.original.points(i, 1)) << ","
+            << num(matched(i, 0)) << "," << num(matched(i, 1)) << "\n";
+      write_file_atomic(folder.file("correspondence.csv"), csv.str());
+      write_correspondence_figure(ca, cb, res,
+                                  a.id + " -> " + b.id + " (" + loaded.config.registrar.type + ")",
+                                  folder.file("figures/correspondence"));
+      folder.log("register " + a.id + " -> " + b.id + ": d_FDA " + num(res.distance));
+      if (!r.json) std::cerr << "fdaqc: results in " << r.out << "\n";
+    }
+  });
+}
+
+void add_map_command(CLI::App& app) {
+  auto* cmd = app.add_subcommand(
+      "map", "FDA-QC map of one shape onto another: registration, mesh, LBS, overlap correction");
+  static PairRequest r;
+  cmd->add_option("source", r.source, "Outline file, image, or manifest.csv#id")->required();
+  cmd->add_option("target", r.target, "Outline file, image, or manifest.csv#id")->required();
+  cmd->add_option("--config", r.config, "Config choosing the plugins (registrar, mesher, ...)")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--set", r.sets, "Override a config key, e.g. dataset.use_landmarks=false")
+      ->take_all();
+  cmd->add_flag("--json", r.json, "Print a JSON summary");
+  cmd->add_option("--out", r.out, "Run folder for meshes, fields and figures")->required();
+  cmd->callback([] {
+    const LoadedConfig loaded = pair_config(r);
+    const ResolvedPipeline pipeline = resolve_pipeline(loaded, builtin_registries());
+    const RunConfig& c = loaded.config;
+    const Specimen a = io::load_specimen(r.source, c.dataset.loading);
+    const Specimen b = io::load_specimen(r.target, c.dataset.loading);
+    const PreparedShape sa =
+        prepare_shape(a, c.dataset.n_samples, *pipeline.mesher, c.dataset.use_landmarks);
+    const PreparedShape sb =
+        prepare_shape(b, c.dataset.n_samples, *pipeline.mesher, c.dataset.use_landmarks);
+    RunFolder folder(r.out);
+    folder.write_resolved_config(pipeline.resolved);
+    Provenance provenance;
+    provenance.command_line = command_line();
+    provenance.seed = c.seed;
+    provenance.threads = 1;
+    folder.start(provenance);
+    auto start = std::chrono::steady_clock::now();
+    LbsSystems systems = make_lbs_systems(sa, *pipeline.beltrami_solver);
+    const double prepare_ms = ms_since(start);
+    const PairMapping m =
+        map_pair(sa, sb, *pipeline.registrar, *pipeline.overlap_corrector, systems);
+    const Eigen::VectorXd abs_mu = m.map.mu.cwiseAbs();
+    write_mesh_file(folder.file("source_mesh.ply"), sa.mesh.mesh, nullptr, {{"abs_mu", abs_mu}});
+    write_mesh_file(folder.file("mapped_mesh.ply"), sa.mesh.mesh, &m.map.mapped,
+                    {{"abs_mu", abs_mu}});
+    write_mesh_file(folder.file("source_mesh.obj"), sa.mesh.mesh);
+    write_mesh_file(folder.file("mapped_mesh.obj"), sa.mesh.mesh, &m.map.mapped);
+    std::ostringstream mu;
+    mu << "face,mu_re,mu_im,abs_mu\n";
+    for (Eigen::Index f = 0; f < m.map.mu.size(); ++f)
+      mu << f << "," << num(m.map.mu(f).real()) << "," << num(m.map.mu(f).imag()) << ","
+         << num(abs_mu(f)) << "\n";
+    write_file_atomic(folder.file("mu.csv"), mu.str());
+    write_correspondence_figure(sa.curve, sb.curve, m.registration, a.id + " -> " + b.id,
+                                folder.file("figures/correspondence"));
+    write_map_figure(sa.mesh.mesh, m.map, sb.curve.original, sa.landmarks, sb.landmarks,
+                     a.id + " -> " + b.id + " (FDA-QC map)", folder.file("figures/map"));
+    nlohmann::json j;
+    j["source"] = a.id;
+    j["target"] = b.id;
+    j["d_fda"] = m.registration.distance;
+    j["d_qc"] = m.map.mean_abs_mu;
+    j["max_abs_mu"] = m.map.max_abs_mu;
+    j["flipped_faces"] = m.map.flipped_faces;
+    j["bijective"] = m.map.bijective();
+    j["iterations"] = m.map.iterations;
+    j["branch"] = m.map.branch;
+    j["fallback"] = m.map.status == Status::kFallback;
+    j["status"] = to_string(m.map.status);
+    j["landmark_residual_max"] =
+        m.map.landmark_residuals.size() ? m.map.landmark_residuals.maxCoeff() : 0.0;
+    j["n_vertices"] = sa.mesh.mesh.n_vertices();
+    j["n_faces"] = sa.mesh.mesh.n_faces();
+    j["min_angle_deg"] = sa.mesh.quality.min_angle_deg;
+    j["time_ms"] = {{"mesh_source", sa.mesh_ms},
+                    {"mesh_target", sb.mesh_ms},
+                    {"registration", m.timings.registration_ms},
+                    {"lbs_prepare", prepare_ms},
+                    {"map", m.timings.map_ms}};
+    write_file_atomic(folder.file("summary.json"), j.dump(2) + "\n");
+    folder.finish(to_string(m.map.status));
+    if (r.json) {
+      std::cout << j.dump(2) << "\n";
+    } else {
+      std::cout << a.id << " -> " << b.id << ": d_FDA " << num(m.registration.distance) << ", d_QC "
+                << num(m.map.mean_abs_mu) << ", flipped faces " << m.map.flipped_faces << " ("
+                << m.map.branch << "), " << sa.mesh.mesh.n_vertices() << " vertices\n";
+      std::cerr << "fdaqc: results in " << r.out << "\n";
+    }
+  });
+}
+
+}  // namespace fdaqc::cli
