@@ -144,6 +144,9 @@ ImageOutlineOptions bee_wing_outline_options() {
   o.close_radius = 2;
   // Detaches legs and debris touching the wing through a few pixels.
   o.open_radius = 5;
+  // Keep the opened shape: dust and marginal hairs stuck to the margin would otherwise come
+  // back and be bridged by the smoothing below.
+  o.open_restore = false;
   // Bridges washed-out stretches of the hind margin.
   o.smooth_radius = 40;
   o.contour_sigma = 2.0;
@@ -164,6 +167,7 @@ ImageOutlineOptions ImageOutlineOptions::resolved() const {
   take_preset(r.close_radius, d.close_radius, p.close_radius);
   take_preset(r.fill_holes, d.fill_holes, p.fill_holes);
   take_preset(r.open_radius, d.open_radius, p.open_radius);
+  take_preset(r.open_restore, d.open_restore, p.open_restore);
   take_preset(r.smooth_radius, d.smooth_radius, p.smooth_radius);
   take_preset(r.contour_sigma, d.contour_sigma, p.contour_sigma);
   take_preset(r.pixel_edge, d.pixel_edge, p.pixel_edge);
@@ -306,8 +310,10 @@ ImageOutline outline_from_image(const GreyImage& image, const ImageOutlineOption
     const cv::Mat opened = open_disk(m, o.open_radius);
     // An object thinner than the opening disappears; then choose on the mask itself.
     keep = cv::countNonZero(opened) > 0 ? largest_component(opened) : largest_component(m);
-    const cv::Mat grown = dilate_disk(keep, o.open_radius + 1);
-    keep = largest_component(grown & m);
+    if (o.open_restore) {
+      const cv::Mat grown = dilate_disk(keep, o.open_radius + 1);
+      keep = largest_component(grown & m);
+    }
   } else {
     keep = largest_component(m);
   }

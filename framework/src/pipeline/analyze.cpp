@@ -44,7 +44,7 @@ void write_pairs_csv(const std::vector<Specimen>& specimens, const std::vector<P
       << io::csv_field(specimens[static_cast<size_t>(r.j)].id) << "," << num(r.d_fda) << ","
       << num(r.d_qc);
     for (size_t m = 0; m < pipeline.metrics.size(); ++m)
-      s << "," << (m < r.metrics.size() ? num(r.metrics[m]) : "");
+      s << "," << (m < r.metrics.size() && std::isfinite(r.metrics[m]) ? num(r.metrics[m]) : "");
     s << "," << r.flipped_faces << "," << r.iterations << "," << num(r.landmark_residual_max) << ","
       << r.status << "," << io::csv_field(r.branch) << "," << num(std::round(r.ms * 1000) / 1000)
       << "," << io::csv_field(r.error) << "\n";
@@ -131,9 +131,13 @@ void finish_analysis(const std::vector<Specimen>& specimens, const std::vector<P
   write("d_fda_normalised", fda_n);
   write("d_qc_normalised", qc_n);
   for (size_t m = 0; m < pipeline.metrics.size(); ++m) {
-    const Eigen::MatrixXd dir = directed_metric_matrix(records, n, m);
-    write(pipeline.metrics[m].first + "_directed", dir);
-    write(pipeline.metrics[m].first, analysis::symmetrise(dir));
+    try {
+      const Eigen::MatrixXd dir = directed_metric_matrix(records, n, m);
+      write(pipeline.metrics[m].first + "_directed", dir);
+      write(pipeline.metrics[m].first, analysis::symmetrise(dir));
+    } catch (const SolverError& e) {
+      folder.log("metric " + pipeline.metrics[m].first + ": no matrix written (" + e.what() + ")");
+    }
   }
 
   const std::vector<int> labels = analysis::encode_labels(label_strings);

@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <mutex>
 #include <set>
@@ -44,7 +46,10 @@ std::string journal_line(const PairRecord& r) {
   j["ok"] = r.ok;
   j["d_fda"] = r.d_fda;
   j["d_qc"] = r.d_qc;
-  j["metrics"] = r.metrics;
+  nlohmann::json metrics = nlohmann::json::array();
+  for (double m : r.metrics)
+    metrics.push_back(std::isfinite(m) ? nlohmann::json(m) : nlohmann::json());
+  j["metrics"] = metrics;
   j["flipped_faces"] = r.flipped_faces;
   j["iterations"] = r.iterations;
   j["landmark_residual_max"] = r.landmark_residual_max;
@@ -75,7 +80,9 @@ std::vector<PairRecord> read_journal(const std::filesystem::path& journal) {
       r.ok = j.at("ok");
       r.d_fda = j.at("d_fda");
       r.d_qc = j.at("d_qc");
-      r.metrics = j.at("metrics").get<std::vector<double>>();
+      for (const auto& m : j.at("metrics"))
+        r.metrics.push_back(m.is_null() ? std::numeric_limits<double>::quiet_NaN()
+                                        : m.get<double>());
       r.flipped_faces = j.at("flipped_faces");
       r.iterations = j.at("iterations");
       r.landmark_residual_max = j.at("landmark_residual_max");
@@ -197,8 +204,16 @@ PairwiseResult run_pairwise(const std::vector<Specimen>& specimens,
                                   source.mesh.mesh, m.registration, m.map};
         r.d_fda = m.registration.distance;
         r.d_qc = m.map.mean_abs_mu;
-        for (const auto& [name, metric] : pipeline.metrics)
-          r.metrics.push_back(metric->evaluate(outcome));
+        // A metric that cannot be evaluated (e.g. a Teichmüller distance of a map with a
+        // flipped face) leaves the pair's d_FDA and d_QC valid: it is recorded as missing.
+        for (const auto& [name, metric] : pipeline.metrics) {
+          try {
+            r.metrics.push_back(metric->evaluate(outcome));
+          } catch (const Error& e) {
+            r.metrics.push_back(std::numeric_limits<double>::quiet_NaN());
+            r.error += (r.error.empty() ? "" : "; ") + std::string(e.what());
+          }
+        }
         r.flipped_faces = m.map.flipped_faces;
         r.iterations = m.map.iterations;
         r.landmark_residual_max =
@@ -244,7 +259,9 @@ Eigen::MatrixXd directed(const std::vector<PairRecord>& records, int n, Get get,
       Eigen::Matrix<bool, Eigen::Dynamic, Eigen::Dynamic>::Constant(n, n, false);
   for (const auto& r : records) {
     if (!r.ok) continue;
-    m(r.i, r.j) = get(r);
+    const double value = get(r);
+    if (!std::isfinite(value)) continue;  // a metric recorded as missing
+    m(r.i, r.j) = value;
     have(r.i, r.j) = true;
   }
   for (int i = 0; i < n; ++i)

@@ -186,6 +186,7 @@ TEST_CASE("image outline: thresholds, contrast cap, options", "[io]") {
   CHECK(r.polarity == "dark");
   CHECK(r.smooth_radius == 7);
   CHECK(r.open_radius == bee_wing_outline_options().open_radius);
+  CHECK_FALSE(r.open_restore);
 }
 
 TEST_CASE("image outline: empty masks and unreadable files are refused", "[io]") {

@@ -44,6 +44,10 @@ struct ImageOutlineOptions {
   // thin bridges (debris, a leg) are separated; the chosen component is then restored to full
   // detail within open_radius + 1 pixels. 0 = off.
   int open_radius = 0;
+  // With open_radius > 0: give the chosen component back the detail the opening removed
+  // (pixels of the mask within open_radius + 1 of it). Off keeps the opened shape, which also
+  // drops dust and hair fringes stuck to the boundary.
+  bool open_restore = true;
   // Radius of a disk closing applied to the kept component only (it cannot merge other
   // objects): bridges notches narrower than about twice the radius where the boundary is
   // washed out. 0 = off.
@@ -71,6 +75,7 @@ struct ImageOutlineOptions {
     v.field("fill_holes", fill_holes, "fill interior holes");
     v.field("open_radius", open_radius, "opening radius used to pick the component (px)",
             config::Range{0, 200});
+    v.field("open_restore", open_restore, "restore the detail removed by the opening");
     v.field("smooth_radius", smooth_radius, "closing radius of the kept component (px)",
             config::Range{0, 200});
     v.field("contour_sigma", contour_sigma, "boundary smoothing sigma (samples)",
@@ -84,7 +89,8 @@ struct ImageOutlineOptions {
 };
 
 /// The values of preset "bee_wing" (triangle threshold, dark object, blur 1, min contrast 4,
-/// close 2, open 5, smooth 40, contour sigma 2), as documented in docs/data.md.
+/// close 2, open 5 without restore, smooth 40,
+/// contour sigma 2), as documented in docs/data.md.
 ImageOutlineOptions bee_wing_outline_options();
 
 /// What the extraction did, for the run log (SPEC §2).
