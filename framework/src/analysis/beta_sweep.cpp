@@ -1,5 +1,7 @@
 #include "fdaqc/analysis/beta_sweep.h"
 
+#include "fdaqc/core/atomic_file.h"
+
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -70,7 +72,7 @@ void write_beta_sweep_csv(const BetaSweepResult& result, const std::filesystem::
                   r.n_singletons, r.ari, r.nmi, r.purity, r.loo_1nn, int(k) == result.best ? 1 : 0);
     s << buf;
   }
-  write_text_atomically(path, s.str());
+  write_file_atomic(path, s.str());
 }
 
 }  // namespace fdaqc::analysis

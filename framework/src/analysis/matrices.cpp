@@ -1,6 +1,7 @@
 #include "fdaqc/analysis/matrices.h"
 
-#include <unistd.h>
+#include "fdaqc/core/atomic_file.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -150,31 +151,6 @@ Eigen::MatrixXd fuse(const Eigen::MatrixXd& fda_normalised, const Eigen::MatrixX
   return beta * fda_normalised + (1.0 - beta) * qc_normalised;
 }
 
-void write_text_atomically(const std::filesystem::path& path, const std::string& text) {
-  namespace fs = std::filesystem;
-  const fs::path tmp =
-      path.parent_path() / (path.filename().string() + ".tmp." + std::to_string(::getpid()));
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw IOError("cannot open '" + tmp.string() + "' for writing");
-    out << text;
-    out.flush();
-    if (!out) {
-      std::error_code ec;
-      fs::remove(tmp, ec);
-      throw IOError("cannot write '" + tmp.string() + "'");
-    }
-  }
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) {
-    std::error_code ignored;
-    fs::remove(tmp, ignored);
-    throw IOError("cannot rename '" + tmp.string() + "' to '" + path.string() +
-                  "': " + ec.message());
-  }
-}
-
 void write_matrix_csv(const LabelledMatrix& m, const std::filesystem::path& path) {
   require_square(m.values, "write_matrix_csv");
   if (static_cast<Eigen::Index>(m.ids.size()) != m.values.rows())
@@ -190,7 +166,7 @@ void write_matrix_csv(const LabelledMatrix& m, const std::filesystem::path& path
     for (Eigen::Index j = 0; j < m.values.cols(); ++j) s << ',' << format_double(m.values(i, j));
     s << '\n';
   }
-  write_text_atomically(path, s.str());
+  write_file_atomic(path, s.str());
 }
 
 LabelledMatrix read_matrix_csv(const std::filesystem::path& path) {

@@ -7,6 +7,7 @@
 
 #include "../../test_support.h"
 #include "fdaqc/analysis/matrices.h"
+#include "fdaqc/core/atomic_file.h"
 #include "fdaqc/core/errors.h"
 
 using namespace fdaqc;
@@ -122,5 +123,7 @@ TEST_CASE("labelled matrix CSV round trip, atomic, quoted ids", "[analysis]") {
   }
   CHECK_THROWS_AS(read_matrix_csv(dir.path() / "names.csv"), IOError);
   CHECK_THROWS_AS(read_matrix_csv(dir.path() / "missing.csv"), IOError);
-  CHECK_THROWS_AS(write_matrix_csv(r, dir.path() / "no_such_dir" / "x.csv"), IOError);
+  // A parent "folder" that is a regular file cannot be created: the writer must say so.
+  fdaqc::write_file_atomic(dir.path() / "plain_file", "x");
+  CHECK_THROWS_AS(write_matrix_csv(r, dir.path() / "plain_file" / "x.csv"), IOError);
 }

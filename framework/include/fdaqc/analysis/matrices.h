@@ -58,8 +58,4 @@ void write_matrix_csv(const LabelledMatrix& m, const std::filesystem::path& path
 /// non-finite value (names the entry i,j). "nan"/"inf" are therefore never accepted.
 LabelledMatrix read_matrix_csv(const std::filesystem::path& path);
 
-/// Writes `text` to `path` atomically (temporary file in the same folder, then rename).
-/// IOError on failure. Used by every analysis CSV writer.
-void write_text_atomically(const std::filesystem::path& path, const std::string& text);
-
 }  // namespace fdaqc::analysis

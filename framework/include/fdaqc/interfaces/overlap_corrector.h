@@ -31,6 +31,10 @@ class LbsSystems {
   /// prepare() (InputError) on first use of each system.
   LbsSystems(const TriMesh& mesh, const BeltramiSolver& solver, std::vector<int> boundary_vertices,
              std::vector<int> landmark_vertices);
+  LbsSystems(const TriMesh&& mesh, const BeltramiSolver& solver, std::vector<int>,
+             std::vector<int>) = delete;
+  LbsSystems(const TriMesh& mesh, const BeltramiSolver&& solver, std::vector<int>,
+             std::vector<int>) = delete;
   /// Constraints = boundary vertices then landmark vertices (values in that order, #B+#L by 2).
   BeltramiSystem& hard();
   /// Constraints = boundary vertices only (#B by 2); = hard() when there are no landmarks.

@@ -55,7 +55,10 @@ PairMapping map_pair(const PreparedShape& source, const PreparedShape& target,
                      const CurveRegistrar& registrar, const OverlapCorrector& corrector,
                      LbsSystems& systems);
 
-/// The LbsSystems of a prepared source shape.
+/// The LbsSystems of a prepared source shape. The result refers to `source.mesh` and to
+/// `solver`: both must outlive it (temporaries are refused at compile time).
 LbsSystems make_lbs_systems(const PreparedShape& source, const BeltramiSolver& solver);
+LbsSystems make_lbs_systems(const PreparedShape& source, const BeltramiSolver&& solver) = delete;
+LbsSystems make_lbs_systems(const PreparedShape&& source, const BeltramiSolver& solver) = delete;
 
 }  // namespace fdaqc
