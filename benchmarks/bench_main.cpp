@@ -6,7 +6,8 @@
 
 int bench_registration(int argc, char** argv);
 int bench_lbs(int argc, char** argv);
-// int bench_analysis(int argc, char** argv);
+int bench_map(int argc, char** argv);
+int bench_analysis(int argc, char** argv);
 
 namespace {
 
@@ -20,7 +21,10 @@ const Entry kEntries[] = {
     {"registration", bench_registration, "DP kernel and registrars on MPEG-7 pairs (SPEC §9)"},
     {"lbs", bench_lbs,
      "LBS analyse / factor / solve per Beltrami solver at 1k/5k/20k vertices (SPEC §9)"},
-    // {"analysis", bench_analysis, "..."},
+    {"map", bench_map,
+     "whole FDA-QC map on shipped shapes, stages timed (registration, meshing, LBS, correction)"},
+    {"analysis", bench_analysis,
+     "whole pairwise analysis: 12/24/48 Kew leaves (time vs pairs) and 28 bee wings (SPEC §9)"},
 };
 
 void usage() {

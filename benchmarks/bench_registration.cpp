@@ -1,7 +1,10 @@
 // Registration benchmarks (SPEC §9): one DP at N × M, and every registrar on ≥ 100 MPEG-7
 // pairs (half within-class) from data/fdasrsf_mpeg7_curves, scored against full_dp.
 // Usage: fdaqc_bench registration [--pairs P] [--sizes 200,400] [--skip-dp] [--skip-pairs]
-//        [--only NAME [--params '{key: value}']]   (full_dp always runs: it is the reference)
+//        [--only NAME[,NAME...] [--params '{key: value}']] [--ref-params '{key: value}']
+//        [--repeat R]   (--params applies when --only names one registrar)
+// full_dp (with --ref-params if given) always runs first: it is the reference. --repeat R
+// times each pair R times and keeps the minimum (less disturbed on a shared machine).
 // Run it on one core (taskset -c 0) for the figures in docs/benchmarks.md.
 #include <algorithm>
 #include <cmath>
@@ -75,31 +78,55 @@ std::vector<int> parse_list(const std::string& s) {
   return v;
 }
 
+// Minimum over batches of the mean time per call: on a shared machine the minimum is the least
+// disturbed estimate (each batch is ~20–50 ms of work).
+template <class F>
+double min_ms_per_call(int reps, int batches, F&& f) {
+  double best = 1e300;
+  for (int b = 0; b < batches; ++b) {
+    const auto t0 = Clock::now();
+    for (int r = 0; r < reps; ++r) f();
+    best = std::min(best, ms_since(t0) / reps);
+  }
+  return best;
+}
+
 void bench_dp() {
-  std::printf("\n### One DP (full grid, float row kernel), ms per DP\n\n");
-  std::printf("| N | M=4 | M=7 | M=10 |\n|---|---|---|---|\n");
+  std::printf("\n### One DP (full grid, float row kernel), ms per DP (min of 5 batches)\n\n");
+  std::vector<fdaqc::DpIsa> isas;
+  for (auto isa : {fdaqc::DpIsa::kAvx512, fdaqc::DpIsa::kAvx2, fdaqc::DpIsa::kGeneric})
+    if (fdaqc::DpKernel::isa_available(isa)) isas.push_back(isa);
+  std::printf("| kernel | N | M=4 | M=7 | M=10 | strip w=10, M=7 |\n|---|---|---|---|---|---|\n");
   std::mt19937 rng(1);
   std::normal_distribution<float> d(0.0f, 1.0f);
-  for (int n : {100, 200, 400}) {
-    std::vector<float> g(static_cast<std::size_t>(n) * n);
-    for (auto& x : g) x = d(rng);
-    std::printf("| %d |", n);
-    for (int m : {4, 7, 10}) {
-      const fdaqc::DpKernel kernel(m);
+  for (auto isa : isas) {
+    for (int n : {100, 200, 400}) {
+      std::vector<float> g(static_cast<std::size_t>(n) * n);
+      for (auto& x : g) x = d(rng);
+      std::printf("| %s | %d |", fdaqc::DpKernel::isa_name(isa), n);
+      for (int m : {4, 7, 10}) {
+        const fdaqc::DpKernel kernel(m, isa);
+        fdaqc::DpWorkspace ws;
+        fdaqc::DpPath path;
+        kernel.solve(g.data(), n, n, nullptr, ws, path);  // warm-up
+        const int reps = std::max(3, 400000 / (n * n * m));
+        std::printf(" %.3f |",
+                    min_ms_per_call(reps, 5, [&] { kernel.solve_prepared(n, nullptr, ws, path); }));
+      }
+      // Strip DP around the diagonal, the hill-climbing workload (Gram already in place).
+      const fdaqc::DpKernel kernel(7, isa);
       fdaqc::DpWorkspace ws;
       fdaqc::DpPath path;
-      kernel.solve(g.data(), n, n, nullptr, ws, path);  // warm-up
-      const int reps = std::max(3, 2000000 / (n * n * m));
-      const auto t0 = Clock::now();
-      for (int r = 0; r < reps; ++r) kernel.solve(g.data(), n, n, nullptr, ws, path);
-      std::printf(" %.3f |", ms_since(t0) / reps);
+      kernel.solve(g.data(), n, n, nullptr, ws, path);
+      const auto band = fdaqc::band_around(Eigen::VectorXd::LinSpaced(n + 1, 0.0, 1.0), 0, 10);
+      std::printf(" %.3f |\n", min_ms_per_call(std::max(3, 2000000 / (n * 7 * 30)), 5,
+                                               [&] { kernel.solve_prepared(n, &band, ws, path); }));
     }
-    std::printf("\n");
   }
 }
 
 void bench_pairs(int n_pairs, const std::vector<int>& sizes, const std::string& only,
-                 const std::string& params) {
+                 const std::string& params, const std::string& ref_params, int repeat) {
   const auto shapes =
       load_mpeg7(std::string(FDAQC_SOURCE_DIR) + "/data/fdasrsf_mpeg7_curves/mpeg7_subset.csv");
   std::map<std::pair<int, int>, int> index;
@@ -119,49 +146,80 @@ void bench_pairs(int n_pairs, const std::vector<int>& sizes, const std::string& 
     }
   const auto& reg = fdaqc::builtin_registries().registrars;
   std::vector<std::string> names = reg.names();
-  // full_dp first: it is the reference.
+  // full_dp first: with the same options as the reference its row is the reference itself.
   std::stable_partition(names.begin(), names.end(),
                         [](const std::string& s) { return s == "full_dp"; });
   std::printf("\n### Registrars on %zu MPEG-7 pairs (%d within-class), one thread\n\n",
               pairs.size(), static_cast<int>((pairs.size() + 1) / 2));
+  std::printf("Reference: full_dp %s; times: min of %d run(s) per pair.\n\n",
+              ref_params.empty() ? "(defaults)" : ref_params.c_str(), repeat);
   std::printf(
-      "| N | registrar | ms/pair (mean) | ms/pair (max) | mean d | mean |d - d_full| | "
-      "max |d - d_full| | mean (d - d_full) | pairs improved vs init |\n");
+      "| N | registrar | ms/pair (mean) | ms/pair (max) | mean d | mean |d - d_ref| | "
+      "max |d - d_ref| | mean (d - d_ref) | pairs with d < d_ref |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|\n");
+  auto run = [&](const fdaqc::CurveRegistrar& r, const std::vector<fdaqc::SrvfCurve>& prepared,
+                 std::vector<double>& dist, std::vector<double>& ms) {
+    dist.clear();
+    ms.clear();
+    for (auto [a, b] : pairs) {
+      double best_ms = 1e300;
+      for (int k = 0; k < repeat; ++k) {
+        const auto t0 = Clock::now();
+        const auto res = r.register_pair(prepared[a], prepared[b]);
+        best_ms = std::min(best_ms, ms_since(t0));
+        if (k == 0) dist.push_back(res.distance);
+      }
+      ms.push_back(best_ms);
+    }
+  };
   for (int n : sizes) {
     std::vector<fdaqc::SrvfCurve> prepared;
     for (const auto& s : shapes) prepared.push_back(fdaqc::prepare_srvf_curve(s.curve, n));
-    std::vector<double> ref;
-    for (const auto& name : names) {
-      if (!only.empty() && name != only && name != "full_dp") continue;
-      auto r = (name == only && !params.empty()) ? reg.create(name, YAML::Load(params))
-                                                 : reg.create(name);
-      std::vector<double> dist, ms;
-      for (auto [a, b] : pairs) {
-        const auto t0 = Clock::now();
-        const auto res = r->register_pair(prepared[a], prepared[b]);
-        ms.push_back(ms_since(t0));
-        dist.push_back(res.distance);
+    std::vector<double> ref, ref_ms;
+    {
+      auto r = ref_params.empty() ? reg.create("full_dp")
+                                  : reg.create("full_dp", YAML::Load(ref_params));
+      run(*r, prepared, ref, ref_ms);
+      if (!ref_params.empty()) {
+        double mean_ms = 0, max_ms = 0, mean_d = 0;
+        for (std::size_t p = 0; p < pairs.size(); ++p) {
+          mean_ms += ref_ms[p];
+          max_ms = std::max(max_ms, ref_ms[p]);
+          mean_d += ref[p];
+        }
+        const double np = static_cast<double>(pairs.size());
+        std::printf("| %d | full_dp (reference) | %.2f | %.2f | %.5f | 0 | 0 | 0 | – |\n", n,
+                    mean_ms / np, max_ms, mean_d / np);
       }
-      if (name == "full_dp") ref = dist;
+    }
+    for (const auto& name : names) {
+      if (!only.empty() && ("," + only + ",").find("," + name + ",") == std::string::npos) continue;
+      std::vector<double> dist, ms;
+      const bool same_as_ref = name == "full_dp" && params.empty() && ref_params.empty();
+      if (same_as_ref) {
+        dist = ref;
+        ms = ref_ms;
+      } else {
+        auto r = (name == only && !params.empty()) ? reg.create(name, YAML::Load(params))
+                                                   : reg.create(name);
+        run(*r, prepared, dist, ms);
+      }
       double mean_ms = 0, max_ms = 0, mean_d = 0, mean_err = 0, max_err = 0, mean_signed = 0;
-      int improved = 0;
+      int better = 0;
       for (std::size_t p = 0; p < pairs.size(); ++p) {
         mean_ms += ms[p];
         max_ms = std::max(max_ms, ms[p]);
         mean_d += dist[p];
-        if (!ref.empty()) {
-          const double e = dist[p] - ref[p];
-          mean_err += std::abs(e);
-          mean_signed += e;
-          max_err = std::max(max_err, std::abs(e));
-          if (e < -1e-12) ++improved;
-        }
+        const double e = dist[p] - ref[p];
+        mean_err += std::abs(e);
+        mean_signed += e;
+        max_err = std::max(max_err, std::abs(e));
+        if (e < -1e-12) ++better;
       }
       const double np = static_cast<double>(pairs.size());
-      std::printf("| %d | %s | %.2f | %.2f | %.5f | %.2e | %.2e | %+.2e | %d/%zu (vs full_dp) |\n",
-                  n, name.c_str(), mean_ms / np, max_ms, mean_d / np, mean_err / np, max_err,
-                  mean_signed / np, improved, pairs.size());
+      std::printf("| %d | %s | %.2f | %.2f | %.5f | %.2e | %.2e | %+.2e | %d/%zu |\n", n,
+                  name.c_str(), mean_ms / np, max_ms, mean_d / np, mean_err / np, max_err,
+                  mean_signed / np, better, pairs.size());
       std::fflush(stdout);
     }
   }
@@ -173,7 +231,8 @@ int bench_registration(int argc, char** argv) {
   int n_pairs = 120;
   std::vector<int> sizes{200, 400};
   bool dp = true, pairs = true;
-  std::string only, params;
+  std::string only, params, ref_params;
+  int repeat = 1;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--pairs" && i + 1 < argc)
@@ -186,6 +245,10 @@ int bench_registration(int argc, char** argv) {
       only = argv[++i];
     else if (a == "--params" && i + 1 < argc)
       params = argv[++i];  // YAML map for --only
+    else if (a == "--ref-params" && i + 1 < argc)
+      ref_params = argv[++i];  // YAML map of full_dp options for the reference
+    else if (a == "--repeat" && i + 1 < argc)
+      repeat = std::max(1, std::stoi(argv[++i]));
     else if (a == "--skip-pairs")
       pairs = false;
     else {
@@ -195,6 +258,6 @@ int bench_registration(int argc, char** argv) {
   }
   std::printf("## Registration\n");
   if (dp) bench_dp();
-  if (pairs) bench_pairs(n_pairs, sizes, only, params);
+  if (pairs) bench_pairs(n_pairs, sizes, only, params, ref_params, repeat);
   return 0;
 }

@@ -13,5 +13,7 @@ void add_analyze_command(CLI::App& app);
 void add_merge_command(CLI::App& app);
 void add_register_command(CLI::App& app);
 void add_map_command(CLI::App& app);
+void add_ablate_command(CLI::App& app);
+void add_morph_command(CLI::App& app);
 
 }  // namespace fdaqc::cli

@@ -16,8 +16,10 @@ int main(int argc, char** argv) {
   fdaqc::cli::add_inspect_command(app);
   fdaqc::cli::add_register_command(app);
   fdaqc::cli::add_map_command(app);
+  fdaqc::cli::add_morph_command(app);
   fdaqc::cli::add_analyze_command(app);
   fdaqc::cli::add_merge_command(app);
+  fdaqc::cli::add_ablate_command(app);
   fdaqc::cli::add_plugins_command(app);
   try {
     app.parse(argc, argv);

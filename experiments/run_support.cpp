@@ -6,8 +6,10 @@
 #include <thread>
 
 #include "fdaqc/core/errors.h"
+#include "fdaqc/morph/morph_run.h"
 #include "fdaqc/pipeline/analyze.h"
 #include "fdaqc/pipeline/inspect.h"
+#include "fdaqc/pipeline/map_task.h"
 #include "fdaqc/pipeline/resolve.h"
 #include "fdaqc/pipeline/run_folder.h"
 #include "plugins/register_builtin.h"
@@ -79,12 +81,19 @@ std::filesystem::path execute_run(const LoadedConfig& loaded_in, const RunReques
       merge_shards(request.merge_from, loaded, pipeline, folder);
     } else if (task == "inspect") {
       run_inspect(loaded, folder);
+    } else if (task == "map") {
+      const MapTaskSummary m = run_map_task(loaded, pipeline, folder);
+      std::cout << m.source << " -> " << m.target << ": d_FDA " << m.d_fda << ", d_QC " << m.d_qc
+                << ", flipped faces " << m.flipped_faces << " (" << m.branch << "), "
+                << m.n_vertices << " vertices\n";
     } else if (task == "analyze") {
       AnalyzeRequest analyze;
       analyze.threads = threads;
       analyze.resume = request.resume;
       if (!request.shard.empty()) analyze.shard = Shard::parse(request.shard);
       run_analyze(loaded, pipeline, analyze, folder);
+    } else if (task == "morph") {
+      run_morph(loaded, pipeline, folder);
     } else {
       throw ConfigError(loaded.file + ": task '" + task + "' is not available yet");
     }

@@ -2,7 +2,9 @@
 
 #include <cholmod.h>
 
+#include <algorithm>
 #include <sstream>
+#include <vector>
 
 #include "fdaqc/config/yaml_fields.h"
 #include "fdaqc/core/errors.h"
@@ -12,8 +14,17 @@ namespace fdaqc {
 
 namespace {
 
-/// One prepared system: the reduced pattern, CHOLMOD's symbolic factor (analysed once) and the
-/// numeric factor of the last μ.
+bool all_zero(const BeltramiField& mu) {
+  for (Eigen::Index t = 0; t < mu.size(); ++t)
+    if (mu[t] != Complex(0.0, 0.0)) return false;
+  return true;
+}
+
+/// One prepared system: the reduced pattern, CHOLMOD's symbolic factor (analysed once), the
+/// numeric factor of μ = 0 and the numeric factor of the last other μ. The μ = 0 factor is kept
+/// apart because every map of a pairwise run starts with a μ = 0 solve on the same source
+/// (SPEC §5 "reuse in pairwise runs"): after an overlap correction the next target then needs no
+/// refactorisation.
 class CholmodSystem final : public BeltramiSystem {
  public:
   CholmodSystem(const TriMesh& mesh, const std::vector<int>& constrained,
@@ -27,15 +38,20 @@ class CholmodSystem final : public BeltramiSystem {
         (options.mode == "auto" && assembly_.n_free() >= options.supernodal_above);
     common_.supernodal = supernodal ? CHOLMOD_SUPERNODAL : CHOLMOD_SIMPLICIAL;
     common_.final_ll = supernodal ? 1 : 0;  // simplicial stays LDLᵀ
-    if (options.ordering == "amd") {
+    if (options.ordering != "best") {
       common_.nmethods = 1;
-      common_.method[0].ordering = CHOLMOD_AMD;
+      common_.method[0].ordering = options.ordering == "metis"    ? CHOLMOD_METIS
+                                   : options.ordering == "nesdis" ? CHOLMOD_NESDIS
+                                                                  : CHOLMOD_AMD;
       common_.postorder = 1;
     }
     view_matrix();
     factor_ = cholmod_analyze(&matrix_, &common_);
-    if (!factor_ || common_.status < CHOLMOD_OK) {
+    if (factor_) zero_factor_ = cholmod_copy_factor(factor_, &common_);
+    if (!factor_ || !zero_factor_ || common_.status < CHOLMOD_OK) {
       const int status = common_.status;
+      if (factor_) cholmod_free_factor(&factor_, &common_);
+      if (zero_factor_) cholmod_free_factor(&zero_factor_, &common_);
       cholmod_finish(&common_);
       throw SolverError("lbs_cholmod: symbolic analysis failed (CHOLMOD status " +
                         std::to_string(status) + ")");
@@ -58,6 +74,7 @@ class CholmodSystem final : public BeltramiSystem {
     if (y_) cholmod_free_dense(&y_, &common_);
     if (e_) cholmod_free_dense(&e_, &common_);
     if (factor_) cholmod_free_factor(&factor_, &common_);
+    if (zero_factor_) cholmod_free_factor(&zero_factor_, &common_);
     cholmod_finish(&common_);
   }
 
@@ -65,15 +82,38 @@ class CholmodSystem final : public BeltramiSystem {
   CholmodSystem& operator=(const CholmodSystem&) = delete;
 
   Status solve(const BeltramiField& mu, const Points2& values, Points2& mapped) override {
-    if (!factored_ || mu.size() != last_mu_.size() || mu != last_mu_) {
-      assembly_.refill(mu);  // throws InputError for |μ| ≥ 1
-      factorize();
-      last_mu_ = mu;
+    // The right-hand side -K_IC(μ) g must use the K_IC of the factor's μ: both are kept.
+    cholmod_factor* use = factor_;
+    if (mu.size() == assembly_.n_faces() && all_zero(mu)) {
+      if (!zero_factored_) {
+        coupling_ = Coupling::kNone;
+        assembly_.refill_zero();
+        factorize(zero_factor_);
+        save_coupling(kic_zero_);
+        zero_factored_ = true;
+      } else if (coupling_ != Coupling::kZero) {
+        restore_coupling(kic_zero_);
+      }
+      coupling_ = Coupling::kZero;
+      use = zero_factor_;
+    } else {
+      if (!factored_ || mu.size() != last_mu_.size() || mu != last_mu_) {
+        factored_ = false;
+        coupling_ = Coupling::kNone;
+        assembly_.refill(mu);  // throws InputError for |μ| ≥ 1
+        factorize(factor_);
+        save_coupling(kic_mu_);
+        factored_ = true;
+        last_mu_ = mu;
+      } else if (coupling_ != Coupling::kMu) {
+        restore_coupling(kic_mu_);
+      }
+      coupling_ = Coupling::kMu;
     }
     assembly_.right_hand_side(values, rhs_);
     // cholmod_solve2 reuses x_, y_, e_ between calls: no allocation after the first solve.
-    if (!cholmod_solve2(CHOLMOD_A, factor_, &rhs_dense_, nullptr, &x_, nullptr, &y_, &e_,
-                        &common_) ||
+    // Both coordinates are one 2-column right-hand side (one pass over the factor).
+    if (!cholmod_solve2(CHOLMOD_A, use, &rhs_dense_, nullptr, &x_, nullptr, &y_, &e_, &common_) ||
         common_.status < CHOLMOD_OK)
       throw SolverError("lbs_cholmod: solve failed (CHOLMOD status " +
                         std::to_string(common_.status) + ")");
@@ -105,25 +145,32 @@ class CholmodSystem final : public BeltramiSystem {
     matrix_.packed = 1;
   }
 
-  void factorize() {
-    factored_ = false;
-    if (!cholmod_factorize(&matrix_, factor_, &common_) || common_.status < CHOLMOD_OK)
+  void save_coupling(std::vector<double>& to) const {
+    const auto& k = assembly_.coupling_matrix();
+    to.assign(k.valuePtr(), k.valuePtr() + k.nonZeros());
+  }
+  void restore_coupling(const std::vector<double>& from) {
+    std::copy(from.begin(), from.end(), assembly_.coupling_matrix().valuePtr());
+  }
+
+  // Numeric factorisation of the current values of the reduced matrix into `factor`.
+  void factorize(cholmod_factor* factor) {
+    if (!cholmod_factorize(&matrix_, factor, &common_) || common_.status < CHOLMOD_OK)
       throw SolverError("lbs_cholmod: numeric factorisation failed (CHOLMOD status " +
                         std::to_string(common_.status) + ")");
-    if (common_.status == CHOLMOD_NOT_POSDEF || factor_->minor < factor_->n) {
+    if (common_.status == CHOLMOD_NOT_POSDEF || factor->minor < factor->n) {
       std::ostringstream s;
-      s << "lbs_cholmod: the reduced LBS matrix is not positive definite (column " << factor_->minor
-        << " of " << factor_->n
-        << "); a free vertex is probably not connected to a constrained one";
+      s << "lbs_cholmod: the reduced LBS matrix is not positive definite (column " << factor->minor
+        << " of " << factor->n << "); a free vertex is probably not connected to a constrained one";
       throw SolverError(s.str());
     }
-    factored_ = true;
   }
 
   LbsAssembly assembly_;
   cholmod_common common_{};
   cholmod_sparse matrix_{};
-  cholmod_factor* factor_ = nullptr;
+  cholmod_factor* factor_ = nullptr;       ///< numeric factor of last_mu_ (when factored_)
+  cholmod_factor* zero_factor_ = nullptr;  ///< numeric factor of μ = 0 (when zero_factored_)
   cholmod_dense rhs_dense_{};
   cholmod_dense* x_ = nullptr;
   cholmod_dense* y_ = nullptr;
@@ -132,6 +179,10 @@ class CholmodSystem final : public BeltramiSystem {
   Eigen::Matrix<double, Eigen::Dynamic, 2> solution_;
   BeltramiField last_mu_;
   bool factored_ = false;
+  bool zero_factored_ = false;
+  /// Which μ the K_IC values in assembly_ belong to.
+  enum class Coupling { kNone, kZero, kMu } coupling_ = Coupling::kNone;
+  std::vector<double> kic_zero_, kic_mu_;
 };
 
 }  // namespace

@@ -29,7 +29,7 @@ class LbsCholmod final : public BeltramiSolver {
                {"auto", "simplicial", "supernodal"});
       v.field("supernodal_above", supernodal_above,
               "free vertices from which mode=auto uses supernodal", config::Range{1, 1e9});
-      v.choice("ordering", ordering, "fill-reducing ordering", {"amd", "best"});
+      v.choice("ordering", ordering, "fill-reducing ordering", {"amd", "metis", "nesdis", "best"});
     }
   };
 

@@ -258,6 +258,7 @@ MeshResult CgalDelaunay::mesh(const ClosedCurve& boundary, const Points2& interi
   });
   Eigen::Matrix<int, Eigen::Dynamic, 3> fm(static_cast<Eigen::Index>(faces.size()), 3);
   for (size_t t = 0; t < faces.size(); ++t) fm.row(static_cast<Eigen::Index>(t)) = faces[t];
+  if (options_.split_pinned_faces) meshing::split_pinned_faces(vertices, fm, nb + nl);
   return meshing::finish_mesh(std::move(vertices), std::move(fm), nb, nl, 0);
 }
 

@@ -22,6 +22,10 @@ class CgalDelaunay final : public Mesher {
     double min_angle_deg = 20.0;
     // Lloyd iterations after refinement (0 = off). Landmarks are pinned during Lloyd.
     int lloyd_iterations = 0;
+    // Split every face whose three vertices are all fixed (outline samples, landmarks) by a
+    // free vertex on its longest interior edge: the image of such a face is set by the
+    // Dirichlet data alone, so a fold there cannot be corrected (docs/qc.md "Meshing").
+    bool split_pinned_faces = true;
     template <class V>
     void visit(V& v) {
       v.field("target_edge_length", target_edge_length,
@@ -34,6 +38,8 @@ class CgalDelaunay final : public Mesher {
               config::Range{0.0, 20.7});
       v.field("lloyd_iterations", lloyd_iterations, "Lloyd iterations (0 = off)",
               config::Range{0, 1000});
+      v.field("split_pinned_faces", split_pinned_faces,
+              "split faces whose 3 vertices are all fixed (their image cannot be corrected)");
     }
   };
   explicit CgalDelaunay(const Options& options);

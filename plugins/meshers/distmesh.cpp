@@ -155,6 +155,7 @@ MeshResult DistMesh::mesh(const ClosedCurve& boundary, const Points2& interior) 
     }
   }
   faces = meshing::constrained_delaunay(p, nb);
+  if (options_.split_pinned_faces) meshing::split_pinned_faces(p, faces, nfix);
   return meshing::finish_mesh(std::move(p), std::move(faces), nb, nl, it);
 }
 

@@ -37,6 +37,10 @@ class DistMesh final : public Mesher {
     double boundary_margin = 0.3;
     // Seed of the rejection RNG (results are deterministic for a given seed).
     int seed = 1;
+    // Split every face whose three vertices are all fixed (outline samples, landmarks) by a
+    // free vertex on its longest interior edge: the image of such a face is set by the
+    // Dirichlet data alone, so a fold there cannot be corrected (docs/qc.md "Meshing").
+    bool split_pinned_faces = true;
     template <class V>
     void visit(V& v) {
       v.field("target_edge_length", target_edge_length,
@@ -55,6 +59,8 @@ class DistMesh final : public Mesher {
               "outline (x h0)",
               config::Range{0.0, 1.0});
       v.field("seed", seed, "RNG seed", config::Range{0, 2147483647});
+      v.field("split_pinned_faces", split_pinned_faces,
+              "split faces whose 3 vertices are all fixed (their image cannot be corrected)");
     }
   };
   explicit DistMesh(const Options& options);

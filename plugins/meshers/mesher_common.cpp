@@ -1,7 +1,11 @@
 #include "plugins/meshers/mesher_common.h"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <map>
 #include <sstream>
+#include <utility>
 #include <vector>
 
 #include "fdaqc/core/errors.h"
@@ -34,6 +38,99 @@ double mean_edge_length(const Points2& polygon) {
   const Eigen::Index n = polygon.rows();
   for (Eigen::Index i = 0; i < n; ++i) sum += (polygon.row((i + 1) % n) - polygon.row(i)).norm();
   return sum / static_cast<double>(n);
+}
+
+namespace {
+
+double cross2(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
+
+// Smallest angle (radians) of the CCW triangle (a, b, c); -1 if it is not CCW.
+double min_angle_ccw(const Vec2& a, const Vec2& b, const Vec2& c) {
+  if (!(cross2(b - a, c - a) > 0.0)) return -1.0;
+  const Vec2 p[3] = {a, b, c};
+  double best = 4.0;
+  for (int k = 0; k < 3; ++k) {
+    const Vec2 e1 = p[(k + 1) % 3] - p[k], e2 = p[(k + 2) % 3] - p[k];
+    best = std::min(best, std::atan2(std::abs(cross2(e1, e2)), e1.dot(e2)));
+  }
+  return best;
+}
+
+}  // namespace
+
+int split_pinned_faces(Points2& vertices, Eigen::Matrix<int, Eigen::Dynamic, 3>& faces,
+                       int n_fixed) {
+  using Face = std::array<int, 3>;
+  std::vector<Face> f(static_cast<size_t>(faces.rows()));
+  for (Eigen::Index t = 0; t < faces.rows(); ++t) f[t] = {faces(t, 0), faces(t, 1), faces(t, 2)};
+  std::vector<Vec2> v(static_cast<size_t>(vertices.rows()));
+  for (Eigen::Index i = 0; i < vertices.rows(); ++i) v[i] = vertices.row(i);
+  auto pinned = [&](const Face& face) {
+    return face[0] < n_fixed && face[1] < n_fixed && face[2] < n_fixed;
+  };
+  int added = 0;
+  // Each split replaces a pinned face and its neighbour across the split edge by four faces that
+  // all contain the new free vertex, so the number of pinned faces strictly decreases. The edge
+  // is chosen so that the neighbour's third vertex d is free: the new vertex then has a free
+  // neighbour and is not a fixed combination of pinned images (if those were collinear it would
+  // be stuck on their line). Such an edge exists while a pinned face is left: the boundary of
+  // a region of pinned faces is made of interior edges whose other face has a free vertex.
+  for (;;) {
+    // Directed edge (a, b) → the face holding it (CCW faces hold each interior edge once in
+    // each direction).
+    std::map<std::pair<int, int>, size_t> owner;
+    for (size_t u = 0; u < f.size(); ++u)
+      for (int k = 0; k < 3; ++k) owner[{f[u][k], f[u][(k + 1) % 3]}] = u;
+    size_t t = f.size(), u = 0;
+    int best_k = -1, d = -1;
+    double best_len = -1.0;
+    bool any_pinned = false;
+    for (size_t s = 0; s < f.size(); ++s) {
+      if (!pinned(f[s])) continue;
+      any_pinned = true;
+      for (int k = 0; k < 3; ++k) {
+        const int a = f[s][k], b = f[s][(k + 1) % 3];
+        const auto it = owner.find({b, a});
+        if (it == owner.end()) continue;  // an outline edge: never split (SPEC §4)
+        int opposite = -1;
+        for (int j = 0; j < 3; ++j)
+          if (f[it->second][j] != a && f[it->second][j] != b) opposite = f[it->second][j];
+        if (opposite < n_fixed) continue;
+        const double len = (v[a] - v[b]).norm();
+        if (len > best_len) best_len = len, best_k = k, t = s, u = it->second, d = opposite;
+      }
+    }
+    if (!any_pinned || best_k < 0) break;  // none left, or no free vertex anywhere
+    const int a = f[t][best_k], b = f[t][(best_k + 1) % 3], c = f[t][(best_k + 2) % 3];
+    const int m = static_cast<int>(v.size());
+    // Candidates between the edge midpoint and the centroid of the ring a, c, b, d (and a little
+    // beyond it); the first valid one with the largest smallest angle wins (deterministic).
+    const Vec2 mid = 0.5 * (v[a] + v[b]);
+    const Vec2 ring = 0.25 * (v[a] + v[b] + v[c] + v[d]);
+    Vec2 best_p = mid;
+    double best_angle = -2.0;
+    for (int s = 0; s <= 12; ++s) {
+      const Vec2 q = mid + (s / 8.0) * (ring - mid);
+      const double angle = std::min({min_angle_ccw(v[a], q, v[c]), min_angle_ccw(q, v[b], v[c]),
+                                     min_angle_ccw(v[b], q, v[d]), min_angle_ccw(q, v[a], v[d])});
+      if (angle > best_angle) best_angle = angle, best_p = q;
+    }
+    if (!(best_angle > 0.0))
+      throw SolverError("mesher: cannot split the face of fixed points " + std::to_string(a) +
+                        ", " + std::to_string(b) + ", " + std::to_string(c));
+    v.push_back(best_p);
+    f[t] = {a, m, c};
+    f.push_back({m, b, c});
+    f[u] = {b, m, d};
+    f.push_back({m, a, d});
+    ++added;
+  }
+  vertices.resize(static_cast<Eigen::Index>(v.size()), 2);
+  for (size_t i = 0; i < v.size(); ++i) vertices.row(static_cast<Eigen::Index>(i)) = v[i];
+  faces.resize(static_cast<Eigen::Index>(f.size()), 3);
+  for (size_t t = 0; t < f.size(); ++t)
+    faces.row(static_cast<Eigen::Index>(t)) << f[t][0], f[t][1], f[t][2];
+  return added;
 }
 
 MeshResult finish_mesh(Points2 vertices, Eigen::Matrix<int, Eigen::Dynamic, 3> faces,

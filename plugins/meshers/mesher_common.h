@@ -24,6 +24,19 @@ Eigen::Matrix<int, Eigen::Dynamic, 3> constrained_delaunay(const Points2& points
 /// True when constrained_delaunay() is available (built with CGAL).
 bool have_constrained_delaunay();
 
+/// Splits every face whose three vertices are all fixed (indices < n_fixed: outline samples and
+/// landmarks) by inserting a free vertex on one of its interior edges (the edge and both faces
+/// next to it are split). The edge is the longest one whose other face has a free third vertex,
+/// so the new vertex has a free neighbour; it is placed, between the edge midpoint and its ring
+/// centroid, where the smallest angle of its four faces is largest. Why: the image of a face of
+/// fixed points is set by the Dirichlet data alone (SPEC §5), so when the boundary
+/// correspondence folds it (an "ear" of consecutive samples at a convex corner mapped onto a
+/// concave or straight stretch of the target) no Beltrami coefficient can unfold it and the
+/// overlap corrector runs to its cap. New vertices are appended (the [outline; landmarks; others]
+/// order is kept); faces stay CCW. Returns the number of vertices added.
+int split_pinned_faces(Points2& vertices, Eigen::Matrix<int, Eigen::Dynamic, 3>& faces,
+                       int n_fixed);
+
 /// Builds the MeshResult from vertices ordered [outline (n_boundary); landmarks (n_landmarks);
 /// others] and faces: drops vertices used by no face (never fixed ones: SolverError), checks
 /// that the boundary loop is the outline in order and every face is CCW and non-degenerate

@@ -15,7 +15,7 @@ namespace fdaqc {
 
 namespace {
 
-// x = [θ, m, a_1..a_K, b_1..b_K]; minimises -F(θ, s0 + m, γ(x)) with the exact gradient
+// x = [unused, m, a_1..a_K, b_1..b_K]; minimises -max_θ F(θ, s0 + m, γ(x)) with the exact gradient
 // (chain rule through γ_k = S_k/S, S_k = Σ_{l<k} e_l, e_l = δ0_l exp(u_l)).
 class NegativeInnerProduct final : public ceres::FirstOrderFunction {
  public:
@@ -64,13 +64,20 @@ class NegativeInnerProduct final : public ceres::FirstOrderFunction {
     double total;
     if (!warp(x, total)) return false;
     const double m = refine_shift_ ? x[1] : 0.0;
+    // The rotation is not a free parameter: F is maximised over θ in closed form at every
+    // evaluation (θ* = -arg C, SPEC §3.4), so the objective is max_θ F = |C|/N. Rotating
+    // either input multiplies C by a unit complex number and leaves the objective — and hence
+    // the whole L-BFGS path — unchanged up to rounding, which is what makes the refinement
+    // rotation invariant (conformance suite). By the envelope theorem the gradient of max_θ F
+    // with respect to m and γ is the partial gradient of F at θ*.
+    const double theta = best_rotation(eval_.correlation(gamma_, shift0_ + m));
     double d_theta = 0.0, d_shift = 0.0;
     const double f =
-        eval_.inner_product_and_gradient(gamma_, shift0_ + m, x[0], d_theta, d_shift, dgamma_);
+        eval_.inner_product_and_gradient(gamma_, shift0_ + m, theta, d_theta, d_shift, dgamma_);
     if (!std::isfinite(f)) return false;
     *cost = -f;
     if (gradient) {
-      gradient[0] = -d_theta;
+      gradient[0] = 0.0;  // x[0] is unused (see above) and stays at 0
       gradient[1] = refine_shift_ ? -d_shift : 0.0;
       // dF/de_l = (1/S)[Σ_{k>l} G_k - Σ_k G_k γ_k]; dF/du_l = e_l dF/de_l.
       double weighted = 0.0;
@@ -134,7 +141,9 @@ RegistrationResult CeresContinuousRegistrar::register_pair(const SrvfCurve& sour
                                       options_.refine_shift);
   ceres::GradientProblem problem(fn);  // takes ownership of fn
   std::vector<double> x(2 + 2 * options_.warp_terms, 0.0);
-  x[0] = init.rotation;
+  // All parameters are changes from the initialiser (x = 0 is its result, up to the nudge
+  // below); the rotation is refit in closed form inside the objective.
+  x[0] = 0.0;
   // Start just off the DP lattice: at the DP warp every path vertex sits exactly on a cell
   // boundary, where F has kinks and the one-sided gradient misleads the line search.
   x[1] = options_.refine_shift ? 1e-3 / n : 0.0;
@@ -147,8 +156,36 @@ RegistrationResult CeresContinuousRegistrar::register_pair(const SrvfCurve& sour
   so.parameter_tolerance = 1e-14;
   so.logging_type = ceres::SILENT;
   so.minimizer_progress_to_stdout = false;
+  // F has kinks wherever a warp vertex crosses a cell boundary; L-BFGS can stall at one with
+  // a stale curvature memory. Restarting from where it stopped (fresh memory) until a restart
+  // gains nothing lets it converge instead of stopping wherever rounding made it stall, so
+  // equivalent inputs (a rotated or rescaled copy) reach the same optimum.
   ceres::GradientProblemSolver::Summary summary;
-  ceres::Solve(so, problem, x.data(), &summary);
+  int iterations = 0;
+  double previous_cost = 0.0;
+  for (int restart = 0; restart <= options_.restarts; ++restart) {
+    ceres::Solve(so, problem, x.data(), &summary);
+    iterations += static_cast<int>(summary.iterations.size());
+    if (restart > 0 && !(summary.final_cost < previous_cost - 1e-15)) break;
+    previous_cost = summary.final_cost;
+  }
+  // Kicks: restart from deterministic perturbations of the stall point; keep any that gains.
+  std::vector<double> best_x = x;
+  double best_cost = previous_cost;
+  for (int kick = 0; kick < options_.kicks; ++kick) {
+    std::vector<double> y = best_x;
+    for (std::size_t j = 1; j < y.size(); ++j)
+      y[j] += 2e-3 / n * std::cos(1.7 * (kick + 1) * static_cast<double>(j) + 0.3 * kick);
+    ceres::GradientProblemSolver::Summary ks;
+    ceres::Solve(so, problem, y.data(), &ks);
+    iterations += static_cast<int>(ks.iterations.size());
+    if (ks.final_cost < best_cost - 1e-15) {
+      best_cost = ks.final_cost;
+      best_x = y;
+      summary = ks;
+    }
+  }
+  x = best_x;
 
   RegistrationResult result = init;
   result.message = "ceres_continuous: initialiser kept (" + summary.message + ")";
@@ -167,7 +204,7 @@ RegistrationResult CeresContinuousRegistrar::register_pair(const SrvfCurve& sour
       result.rotation = theta;
       result.inner_product = eval.inner_product(gamma, shift, theta);
       result.message = "ceres_continuous: refined by " + std::to_string(f1 - f0) + " (" +
-                       std::to_string(summary.iterations.size()) + " L-BFGS iterations)";
+                       std::to_string(iterations) + " L-BFGS iterations: " + summary.message + ")";
     }
   }
   result.status = Status::kSuccess;

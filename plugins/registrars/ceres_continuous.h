@@ -22,7 +22,9 @@ class CeresContinuousRegistrar : public CurveRegistrar {
     int warp_terms = 12;                // K: Fourier terms of the log-slope correction u
     int max_iterations = 200;           // L-BFGS iteration cap
     double function_tolerance = 1e-12;  // relative change of the objective that stops L-BFGS
-    bool refine_shift = true;           // optimise the continuous seed shift m
+    int kicks = 8;
+    int restarts = 8;          // L-BFGS restarts from where it stopped, while they still gain
+    bool refine_shift = true;  // optimise the continuous seed shift m
     template <class V>
     void visit(V& v) {
       v.choice("initializer", initializer, "DP registrar that provides the starting point",
@@ -31,6 +33,11 @@ class CeresContinuousRegistrar : public CurveRegistrar {
       v.field("warp_terms", warp_terms, "Fourier terms K of the warp correction",
               config::Range{0, 200});
       v.field("max_iterations", max_iterations, "L-BFGS iteration cap", config::Range{0, 100000});
+      v.field("kicks", kicks, "L-BFGS runs from perturbations of the stall point", config::Range{0, 1000});
+      v.field("restarts", restarts,
+              "L-BFGS restarts (fresh memory) from where the previous run stopped, while a restart "
+              "still lowers the objective",
+              config::Range{0, 1000});
       v.field("function_tolerance", function_tolerance,
               "relative objective change that stops L-BFGS", config::Range{0, 1});
       v.field("refine_shift", refine_shift, "optimise the continuous seed shift");

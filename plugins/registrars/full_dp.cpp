@@ -17,9 +17,13 @@ RegistrationResult FullDpRegistrar::register_pair(const SrvfCurve& source,
   check_registration_inputs(source, target, "full_dp");
   DpPairSolver solver(source, target, kernel_);
   const int n = solver.size();
-  // Round one at every seed (one DP + refit each).
+  // Every seed: `seed_rounds` DP + rotation-refit rounds from the rigid θ_s, ranked by the
+  // exact refitted score. One round is not enough to rank seeds: on MPEG-7 at N = 200 the seed
+  // that wins after convergence was up to 90th after one round (rigid θ_s can be far from the
+  // elastic optimum), 16th after three (docs/benchmarks.md).
   std::vector<SeedCandidate> cands(n);
-  for (int s = 0; s < n; ++s) cands[s] = solver.solve_seed(s, solver.rigid().theta[s], 1);
+  for (int s = 0; s < n; ++s)
+    cands[s] = solver.solve_seed(s, solver.rigid().theta[s], options_.seed_rounds);
   std::vector<int> order(n);
   std::iota(order.begin(), order.end(), 0);
   const int k = std::min(options_.top_k, n);
@@ -27,16 +31,20 @@ RegistrationResult FullDpRegistrar::register_pair(const SrvfCurve& source,
     return cands[a].score > cands[b].score || (cands[a].score == cands[b].score && a < b);
   });
   SeedCandidate best = cands[order[0]];
-  if (options_.rounds > 1) {
+  // The top-k seeds: rounds continue from their refitted θ until the score stops improving
+  // (coordinate ascent to its fixed point, SPEC §3.4), at most `rounds` more DPs.
+  if (options_.rounds > 0) {
     for (int r = 0; r < k; ++r) {
       const SeedCandidate& c0 = cands[order[r]];
-      SeedCandidate c = solver.solve_seed(c0.seed, c0.theta, options_.rounds - 1);
+      SeedCandidate c = solver.solve_seed(c0.seed, c0.theta, options_.rounds);
       if (c.score > best.score) best = std::move(c);
     }
   }
+  if (!options_.polish_offsets.empty())
+    best = solver.polish_rotation(best, options_.polish_offsets, options_.rounds);
   RegistrationResult result = solver.make_result(best);
-  result.message =
-      "full_dp: " + std::to_string(n) + " seeds, top " + std::to_string(k) + " refined";
+  result.message = "full_dp: " + std::to_string(n) + " seeds, top " + std::to_string(k) +
+                   " converged, " + std::to_string(solver.dp_calls()) + " DPs";
   return result;
 }
 

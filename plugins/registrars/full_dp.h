@@ -1,7 +1,11 @@
 #pragma once
-// full_dp (SPEC §3.5.1): DP at every one of the N integer seeds with θ from the rigid table,
-// closed-form rotation refit, then further refit rounds on the top-k seeds. The reference
-// ("gold") registrar the others are scored against.
+// full_dp (SPEC §3.5.1): DPs at every one of the N integer seeds, starting from θ of the rigid
+// table, each followed by the closed-form rotation refit (`seed_rounds` rounds), then the top-k
+// seeds are iterated until the score stops improving. The reference ("gold") registrar the
+// others are scored against: the best fixed point of the rotation/warp coordinate ascent
+// over all seeds (up to the top-k cut, see docs/registration.md).
+#include <vector>
+
 #include "fdaqc/config/fields.h"
 #include "fdaqc/curve/dp.h"
 #include "fdaqc/interfaces/curve_registrar.h"
@@ -11,16 +15,23 @@ namespace fdaqc {
 class FullDpRegistrar : public CurveRegistrar {
  public:
   struct Options {
-    int max_step = 7;  // DP step-set size M: steps (a,b) coprime, 1 ≤ a,b ≤ M (SPEC §3.3)
-    int rounds = 2;    // DPs per seed in the refit loop (DP, refit θ, DP again if θ moved)
-    int top_k = 32;    // seeds (best after round one) that get the further rounds
+    int max_step = 7;     // DP step-set size M: steps (a,b) coprime, 1 ≤ a,b ≤ M (SPEC §3.3)
+    int seed_rounds = 3;  // DP + rotation-refit rounds at every seed
+    int top_k = 24;       // best seeds after those rounds that are iterated further
+    int rounds = 30;      // further rounds on the top-k seeds (they stop once nothing improves)
+    // Rotation offsets (rad) tried from the winner before its last rounds (polish_rotation)
+    std::vector<double> polish_offsets{-0.05, -0.02, 0.02, 0.05};
     template <class V>
     void visit(V& v) {
       v.field("max_step", max_step, "DP step-set size M (coprime steps up to M)",
               config::Range{1, 20});
-      v.field("rounds", rounds, "DP + rotation-refit rounds on the top-k seeds",
-              config::Range{1, 10});
-      v.field("top_k", top_k, "seeds that get rounds beyond the first", config::Range{1, 100000});
+      v.field("seed_rounds", seed_rounds, "DP + rotation-refit rounds at every seed",
+              config::Range{1, 100});
+      v.field("polish_offsets", polish_offsets,
+              "rotation offsets (rad) tried from the winner before its last rounds");
+      v.field("top_k", top_k, "best seeds iterated further", config::Range{1, 100000});
+      v.field("rounds", rounds, "further DP + rotation-refit rounds on the top-k seeds (0: none)",
+              config::Range{0, 100});
     }
   };
 

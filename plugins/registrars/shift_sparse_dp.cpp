@@ -20,22 +20,58 @@ RegistrationResult ShiftSparseDpRegistrar::register_pair(const SrvfCurve& source
   const RigidShiftTable& rigid = solver.rigid();
   std::vector<char> visited(n, 0);
   std::vector<SeedCandidate> pool;
+  auto by_score = [](const SeedCandidate& a, const SeedCandidate& b) {
+    return a.score > b.score || (a.score == b.score && a.seed < b.seed);
+  };
 
   // (a) best rigid seed + DP (the baseline).
   const int s0 = rigid.best();
   pool.push_back(solver.solve_seed(s0, rigid.theta[s0], options_.rounds));
   visited[s0] = 1;
-  // (b) one DP (+ refit) at each of a sparse, evenly spaced set of seeds.
+
+  // (b) coarse-to-fine ranking: one DP at N/coarse_factor for every coarse seed (SPEC §3.4:
+  // the rigid score does not predict the elastic optimum, so seeds are ranked by a DP), then
+  // the best coarse seeds, apart by more than one coarse step, get a fine strip DP around
+  // their coarse warp.
+  const int nc = options_.coarse_factor > 1 ? n / options_.coarse_factor : 0;
+  if (nc >= kMinCoarseSize && options_.coarse_candidates > 0) {
+    solver.set_coarse(nc);
+    std::vector<SeedCandidate> coarse;
+    coarse.reserve(nc);
+    // The coarse seeds are anchored at the rigid seed s0, so that rolling the target's start
+    // point by k moves every seed tried by k: the search is then the same problem exactly
+    // (the conformance suite checks that invariance).
+    for (int c = 0; c < nc; ++c) {
+      const int s = (s0 + static_cast<int>((static_cast<long>(c) * n + nc / 2) / nc)) % n;
+      coarse.push_back(solver.solve_coarse(s, rigid.theta[s]));
+    }
+    std::sort(coarse.begin(), coarse.end(), by_score);
+    const int spacing = (n + nc - 1) / nc;
+    std::vector<int> chosen;
+    for (const SeedCandidate& c : coarse) {
+      if (static_cast<int>(chosen.size()) >= options_.coarse_candidates) break;
+      bool near = false;
+      for (int s : chosen) {
+        const int d = std::abs(c.seed - s);
+        near = near || std::min(d, n - d) <= spacing;
+      }
+      if (near) continue;
+      chosen.push_back(c.seed);
+      if (visited[c.seed]) continue;
+      visited[c.seed] = 1;
+      const DpBand band = band_around(c.gamma, 0, options_.coarse_strip_half_width);
+      pool.push_back(solver.solve_seed(c.seed, c.theta, 1, &band));
+    }
+  }
+  // (b') one full DP (+ refit) at each of a sparse, evenly spaced set of seeds (optional).
   const int m = std::min(options_.sparse_seeds, n);
   for (int k = 0; k < m; ++k) {
-    const int s = static_cast<int>(std::llround(static_cast<double>(k) * n / m)) % n;
+    const int s = (s0 + static_cast<int>(std::llround(static_cast<double>(k) * n / m))) % n;
     if (visited[s]) continue;
     visited[s] = 1;
     pool.push_back(solver.solve_seed(s, rigid.theta[s], 1));
   }
-  std::sort(pool.begin(), pool.end(), [](const SeedCandidate& a, const SeedCandidate& b) {
-    return a.score > b.score || (a.score == b.score && a.seed < b.seed);
-  });
+  std::sort(pool.begin(), pool.end(), by_score);
   SeedCandidate best = pool.front();
 
   // (c) hill-climb over seeds from the best candidates, strip DPs around the current warp
@@ -62,11 +98,14 @@ RegistrationResult ShiftSparseDpRegistrar::register_pair(const SrvfCurve& source
     }
     if (cur.score > best.score) best = cur;
   }
-  // Winner: full-grid DP with the further refit rounds (the strip may have cut it short).
-  if (options_.rounds > 1 || best.seed != s0) {
-    SeedCandidate c = solver.solve_seed(best.seed, best.theta, std::max(1, options_.rounds - 1));
+  // Winner: full-grid DPs from its θ until the score stops improving (the strip may have cut
+  // the path short, and the rotation rounds converge slowly; dp_registration.cpp).
+  if (options_.final_rounds > 0) {
+    SeedCandidate c = solver.solve_seed(best.seed, best.theta, options_.final_rounds);
     if (c.score > best.score) best = std::move(c);
   }
+  if (!options_.polish_offsets.empty())
+    best = solver.polish_rotation(best, options_.polish_offsets, options_.final_rounds);
   RegistrationResult result = solver.make_result(best);
   result.message = "shift_sparse_dp: " + std::to_string(solver.dp_calls()) + " DPs";
   return result;

@@ -25,7 +25,7 @@ Problem make_problem(int rings) {
   Problem p;
   p.mesh = disk_mesh(rings);
   p.constrained = p.mesh.boundary_loop;
-  for (const Vec2 q : {Vec2(0.3, 0.1), Vec2(-0.4, 0.2), Vec2(0.05, -0.45)})
+  for (const Vec2& q : {Vec2(0.3, 0.1), Vec2(-0.4, 0.2), Vec2(0.05, -0.45)})
     p.constrained.push_back(nearest_vertex(p.mesh, q));
   p.mu.resize(p.mesh.n_faces());
   for (Eigen::Index t = 0; t < p.mesh.n_faces(); ++t) {
@@ -69,13 +69,17 @@ TEST_CASE("every Beltrami solver agrees with the reference and reuses its factor
       auto solver = reg.beltrami_solvers.create(name);
       auto system = solver->prepare(p.mesh, p.constrained);
       Points2 mapped;
-      // 1. μ = 0 (harmonic), 2. a smooth μ, 3. new boundary values with the same μ, 4. back to 0.
+      // 1. μ = 0 (harmonic), 2. a smooth μ, 3. new boundary values with the same μ, 4. back to 0,
+      // 5. the same μ again (a solver caching the μ = 0 and the last μ factors must switch back
+      // to the right one, with its own right-hand side), 6. another μ after μ = 0.
       const BeltramiField zero = BeltramiField::Zero(p.mesh.n_faces());
+      const BeltramiField half = 0.5 * p.mu;
       Points2 shifted = p.values;
       shifted.col(0).array() += 0.7;
       shifted.col(1) *= 1.3;
       const std::vector<std::pair<const BeltramiField*, const Points2*>> runs = {
-          {&zero, &p.values}, {&p.mu, &p.values}, {&p.mu, &shifted}, {&zero, &shifted}};
+          {&zero, &p.values}, {&p.mu, &p.values}, {&p.mu, &shifted}, {&zero, &shifted},
+          {&p.mu, &p.values}, {&zero, &p.values}, {&half, &shifted}};
       for (const auto& [mu, values] : runs) {
         const Status status = system->solve(*mu, *values, mapped);
         CHECK(status == Status::kSuccess);

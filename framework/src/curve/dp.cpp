@@ -13,113 +13,217 @@ namespace fdaqc {
 namespace {
 
 constexpr float kUnreached = -1e30f;
+// Widest column block of any kernel build (2 vectors of 16 floats): the padding of the Gram
+// and table rows must hold one block past column N.
+constexpr int kMaxBlock = 32;
 
 #if defined(__x86_64__) && defined(__GNUC__)
 #define FDAQC_DP_X86 1
-#define FDAQC_ALWAYS_INLINE inline __attribute__((always_inline))
-#else
-#define FDAQC_ALWAYS_INLINE inline
 #endif
+#define FDAQC_ALWAYS_INLINE inline __attribute__((always_inline))
 
-// Vectors of 8 floats / int32 (GCC vector extensions: one AVX register in the AVX2 build, two
-// SSE registers in the default build).
+// GCC vector extensions: 4 floats (SSE2, the generic build), 8 floats (AVX2) and 16 floats
+// (AVX-512).
+typedef float V4f __attribute__((vector_size(16)));
+typedef std::int32_t V4i __attribute__((vector_size(16)));
+typedef std::uint8_t V4b __attribute__((vector_size(4)));
 typedef float V8f __attribute__((vector_size(32)));
 typedef std::int32_t V8i __attribute__((vector_size(32)));
-FDAQC_ALWAYS_INLINE V8f load8(const float* p) {
-  V8f v;
-  __builtin_memcpy(&v, p, sizeof v);
-  return v;
-}
-FDAQC_ALWAYS_INLINE void store8(float* p, V8f v) { __builtin_memcpy(p, &v, sizeof v); }
-FDAQC_ALWAYS_INLINE V8i load8i(const std::int32_t* p) {
-  V8i v;
-  __builtin_memcpy(&v, p, sizeof v);
-  return v;
-}
-FDAQC_ALWAYS_INLINE void store8i(std::int32_t* p, V8i v) { __builtin_memcpy(p, &v, sizeof v); }
+typedef std::uint8_t V8b __attribute__((vector_size(8)));
+typedef float V16f __attribute__((vector_size(64)));
+typedef std::int32_t V16i __attribute__((vector_size(64)));
+typedef std::uint8_t V16b __attribute__((vector_size(16)));
 
-// Row-by-row DP: row i depends only on rows i-M..i-1, so for a fixed step a block of 16
-// consecutive columns is two vector accumulators that take the a+b-1 taps (register blocking:
-// one load per tap and vector, no store until the compare). Blocks may run past the last
-// column of the row into padding; those cells are reset after the row. `gram` is padded to
-// row stride ldg ≥ N+16 (zero columns), `table` rows have stride ldt ≥ N+17.
-FDAQC_ALWAYS_INLINE void dp_rows_impl(const float* __restrict gram, int n, int ldg, const int* lo,
-                                      const int* hi, const DpStep* steps, int n_steps,
-                                      const DpTap* taps, float* __restrict table, int ldt,
-                                      std::uint8_t* __restrict arg,
-                                      std::int32_t* __restrict argrow) {
-  for (int j = 0; j < ldt; ++j) table[j] = kUnreached;
-  table[0] = 0.0f;
+template <class VF>
+struct VecTraits;
+template <>
+struct VecTraits<V4f> {
+  using VI = V4i;
+  using VB = V4b;
+  static constexpr int kLanes = 4;
+};
+template <>
+struct VecTraits<V8f> {
+  using VI = V8i;
+  using VB = V8b;
+  static constexpr int kLanes = 8;
+};
+template <>
+struct VecTraits<V16f> {
+  using VI = V16i;
+  using VB = V16b;
+  static constexpr int kLanes = 16;
+};
+
+// Loads by out-parameter: returning a vector type from a function compiled without AVX would
+// change the ABI (-Wpsabi); these are always inlined into the ISA-specific kernels anyway.
+template <class V, class T>
+FDAQC_ALWAYS_INLINE void load(V& v, const T* p) {
+  __builtin_memcpy(&v, p, sizeof v);
+}
+template <class V, class T>
+FDAQC_ALWAYS_INLINE void store(T* p, V v) {
+  __builtin_memcpy(p, &v, sizeof v);
+}
+
+struct DpProblem {
+  const float* gram;  // at column 0 of row 0 (pad zero columns to the left)
+  int n, ldg, ldt, m;
+  const int* lo;  // nullptr: full grid
+  const int* hi;
+  const DpStep* steps;
+  const int* steps_upto_a;
+  const DpTap* taps;
+  const std::int32_t* tap_off;  // dk·ldg + dl per tap
+  float* table;                 // at column 0 of row 0 (pad unreached columns to the left)
+  std::uint8_t* arg;
+};
+
+// Row-by-row DP (SPEC §3.3): row i depends only on rows i-M..i-1. For each block of 2·lanes
+// consecutive columns of row i, the steps are taken in order and each is two vector
+// accumulators over its a+b-1 taps (register blocking: one load per tap and vector); the
+// running maximum and its step index stay in registers (strict >: the first step in order that
+// attains the maximum wins, the documented tie rule). Every cell is computed by the same
+// operation sequence (prev, then taps in order) in every build, so the generic, AVX2 and
+// AVX-512 kernels choose the same path.
+//
+// Bounds: a block reads row i-a at columns j-b ≥ lo[i]-M (left padding, unreached) up to
+// hi[i]+block-2, so row r must hold "unreached" outside its band on [lo[r]-M, hi[r+M]+block);
+// blocks past hi[i] compute garbage cells that are reset after the row. Work per row is
+// O(band width + M + block), so strip DPs cost in proportion to the strip.
+template <class VF>
+FDAQC_ALWAYS_INLINE void dp_rows_impl(const DpProblem& P) {
+  using VI = typename VecTraits<VF>::VI;
+  using VB = typename VecTraits<VF>::VB;
+  constexpr int W = VecTraits<VF>::kLanes;
+  constexpr int BW = 2 * W;
+  const int n = P.n, m = P.m;
+  const VF unreached = VF{} + kUnreached;
+  auto lo_of = [&](int r) { return P.lo ? P.lo[r] : 0; };
+  auto hi_of = [&](int r) { return P.hi ? P.hi[r] : n; };
+  auto fill_unreached = [&](float* row, int from, int to) {
+    from = std::max(from, -m);
+    to = std::min(to, n + 1 + kMaxBlock);
+    for (int j = from; j < to; ++j) row[j] = kUnreached;
+  };
+  {
+    float* row0 = P.table;
+    fill_unreached(row0, lo_of(0) - m, hi_of(std::min(n, m)) + BW);
+    if (lo_of(0) == 0) row0[0] = 0.0f;
+  }
   for (int i = 1; i <= n; ++i) {
-    float* __restrict best = table + static_cast<std::ptrdiff_t>(i) * ldt;
-    for (int j = 0; j < ldt; ++j) {
-      best[j] = kUnreached;
-      argrow[j] = 0;
-    }
-    const int row_lo = lo ? lo[i] : 0;
-    const int row_hi = hi ? hi[i] : n;
-    for (int s = 0; s < n_steps; ++s) {
-      const int a = steps[s].a, b = steps[s].b;
-      if (a > i) continue;
-      const int r0 = i - a;
-      const int jlo = b > row_lo ? b : row_lo;
-      if (jlo > row_hi) continue;
-      const float* prev = table + static_cast<std::ptrdiff_t>(r0) * ldt;
-      const DpTap* t = taps + steps[s].first_tap;
-      const int nt = steps[s].n_taps;
-      const V8i sv = {s, s, s, s, s, s, s, s};
-      for (int j0 = jlo; j0 <= row_hi; j0 += 16) {
-        V8f acc0 = load8(prev + (j0 - b));
-        V8f acc1 = load8(prev + (j0 - b + 8));
-        for (int p = 0; p < nt; ++p) {
-          const float* g =
-              gram + static_cast<std::ptrdiff_t>(r0 + t[p].dk) * ldg + (j0 + t[p].dl - b);
-          const float w = t[p].w;
-          acc0 += w * load8(g);
-          acc1 += w * load8(g + 8);
+    float* __restrict best = P.table + static_cast<std::ptrdiff_t>(i) * P.ldt;
+    std::uint8_t* __restrict arow = P.arg + static_cast<std::ptrdiff_t>(i) * P.ldt;
+    const int row_lo = lo_of(i), row_hi = hi_of(i);
+    const int reach_hi = hi_of(std::min(n, i + m)) + BW;
+    fill_unreached(best, row_lo - m, reach_hi);
+    const int n_steps = P.steps_upto_a[std::min(i, m)];
+    for (int j0 = row_lo; j0 <= row_hi; j0 += BW) {
+      VF b0 = unreached, b1 = unreached;
+      VI s0 = VI{}, s1 = VI{};
+      for (int s = 0; s < n_steps; ++s) {
+        const int a = P.steps[s].a, b = P.steps[s].b;
+        const std::ptrdiff_t base_t = static_cast<std::ptrdiff_t>(i - a) * P.ldt + (j0 - b);
+        const std::ptrdiff_t base_g = static_cast<std::ptrdiff_t>(i - a) * P.ldg + (j0 - b);
+        VF acc0, acc1, g0, g1;
+        load(acc0, P.table + base_t);
+        load(acc1, P.table + base_t + W);
+        const int t0 = P.steps[s].first_tap, t1 = t0 + P.steps[s].n_taps;
+        for (int p = t0; p < t1; ++p) {
+          const float* g = P.gram + base_g + P.tap_off[p];
+          const float w = P.taps[p].w;
+          load(g0, g);
+          load(g1, g + W);
+          acc0 += w * g0;
+          acc1 += w * g1;
         }
-        const V8f b0 = load8(best + j0), b1 = load8(best + j0 + 8);
-        const V8i m0 = acc0 > b0, m1 = acc1 > b1;
-        store8(best + j0, m0 ? acc0 : b0);
-        store8(best + j0 + 8, m1 ? acc1 : b1);
-        store8i(argrow + j0, m0 ? sv : load8i(argrow + j0));
-        store8i(argrow + j0 + 8, m1 ? sv : load8i(argrow + j0 + 8));
+        const VI m0 = acc0 > b0, m1 = acc1 > b1;
+        b0 = m0 ? acc0 : b0;
+        b1 = m1 ? acc1 : b1;
+        s0 = m0 ? (VI{} + s) : s0;
+        s1 = m1 ? (VI{} + s) : s1;
       }
+      store(best + j0, b0);
+      store(best + j0 + W, b1);
+      store(arow + j0, __builtin_convertvector(s0, VB));
+      store(arow + j0 + W, __builtin_convertvector(s1, VB));
     }
-    for (int j = row_hi + 1; j < ldt; ++j) best[j] = kUnreached;
-    std::uint8_t* __restrict arow = arg + static_cast<std::ptrdiff_t>(i) * (n + 1);
-    for (int j = 0; j <= n; ++j) arow[j] = static_cast<std::uint8_t>(argrow[j]);
+    fill_unreached(best, row_hi + 1, reach_hi);
   }
 }
 
-#define FDAQC_DP_ARGS                                                                              \
-  const float *__restrict gram, int n, int ldg, const int *lo, const int *hi, const DpStep *steps, \
-      int n_steps, const DpTap *taps, float *__restrict table, int ldt,                            \
-      std::uint8_t *__restrict arg, std::int32_t *__restrict argrow
-#define FDAQC_DP_PASS gram, n, ldg, lo, hi, steps, n_steps, taps, table, ldt, arg, argrow
-
-void dp_rows_default(FDAQC_DP_ARGS) { dp_rows_impl(FDAQC_DP_PASS); }
+// Generic build: native SSE2 width (wider generic vectors are lowered to slow element code).
+void dp_rows_generic(const DpProblem& p) { dp_rows_impl<V4f>(p); }
 #ifdef FDAQC_DP_X86
-// The same kernel compiled for AVX2 (8 floats per vector), chosen at run time: the build does
-// not assume -march=native (FDAQC_NATIVE is off by default).
-__attribute__((target("avx2,fma"))) void dp_rows_avx2(FDAQC_DP_ARGS) {
-  dp_rows_impl(FDAQC_DP_PASS);
+// The same kernel compiled for AVX2 and for AVX-512, chosen at run time: the build does not
+// assume -march=native (FDAQC_NATIVE is off by default).
+__attribute__((target("avx2,fma"))) void dp_rows_avx2(const DpProblem& p) { dp_rows_impl<V8f>(p); }
+__attribute__((target("avx512f,avx512vl,avx512bw,avx512dq,avx2,fma"))) void dp_rows_avx512(
+    const DpProblem& p) {
+  dp_rows_impl<V16f>(p);
 }
 #endif
 
-void dp_rows(FDAQC_DP_ARGS) {
+void dp_rows(DpIsa isa, const DpProblem& p) {
+  switch (isa) {
 #ifdef FDAQC_DP_X86
-  static const bool has_avx2 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
-  if (has_avx2) return dp_rows_avx2(FDAQC_DP_PASS);
+    case DpIsa::kAvx512:
+      return dp_rows_avx512(p);
+    case DpIsa::kAvx2:
+      return dp_rows_avx2(p);
 #endif
-  dp_rows_default(FDAQC_DP_PASS);
+    default:
+      return dp_rows_generic(p);
+  }
+}
+
+DpIsa best_isa() {
+#ifdef FDAQC_DP_X86
+  if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") &&
+      __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512dq"))
+    return DpIsa::kAvx512;
+  if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) return DpIsa::kAvx2;
+#endif
+  return DpIsa::kGeneric;
 }
 
 }  // namespace
 
-DpKernel::DpKernel(int max_step) : max_step_(max_step) {
+bool DpKernel::isa_available(DpIsa isa) {
+  static const DpIsa best = best_isa();
+  switch (isa) {
+    case DpIsa::kAuto:
+    case DpIsa::kGeneric:
+      return true;
+    case DpIsa::kAvx2:
+      return best == DpIsa::kAvx2 || best == DpIsa::kAvx512;
+    case DpIsa::kAvx512:
+      return best == DpIsa::kAvx512;
+  }
+  return false;
+}
+
+const char* DpKernel::isa_name(DpIsa isa) {
+  switch (isa) {
+    case DpIsa::kAuto:
+      return "auto";
+    case DpIsa::kGeneric:
+      return "generic";
+    case DpIsa::kAvx2:
+      return "avx2";
+    case DpIsa::kAvx512:
+      return "avx512";
+  }
+  return "?";
+}
+
+DpKernel::DpKernel(int max_step, DpIsa isa) : max_step_(max_step), isa_(isa) {
   if (max_step < 1 || max_step > 20)
     throw InputError("DpKernel: max_step must be in [1, 20], got " + std::to_string(max_step));
+  if (!isa_available(isa))
+    throw InputError(std::string("DpKernel: instruction set ") + isa_name(isa) +
+                     " is not available on this CPU");
+  if (isa_ == DpIsa::kAuto) isa_ = best_isa();
   for (int a = 1; a <= max_step; ++a) {
     for (int b = 1; b <= max_step; ++b) {
       if (std::gcd(a, b) != 1) continue;
@@ -145,35 +249,76 @@ DpKernel::DpKernel(int max_step) : max_step_(max_step) {
       steps_.push_back(st);
     }
   }
+  steps_upto_a_.assign(max_step + 1, 0);
+  for (const DpStep& st : steps_)
+    for (int a = st.a; a <= max_step; ++a) ++steps_upto_a_[a];
+}
+
+void DpKernel::prepare(int n, DpWorkspace& ws) const {
+  if (n < 2) throw InputError("DpKernel: N must be >= 2, got " + std::to_string(n));
+  // Left padding ≥ M (reads at column j-b ≥ -M), right padding one block past column N.
+  const int pad = (max_step_ + 15) / 16 * 16;
+  const int ldt = (pad + n + 1 + kMaxBlock + 15) / 16 * 16;
+  if (ws.n == n && ws.max_step == max_step_ && ws.ldt == ldt) return;
+  ws.n = n;
+  ws.max_step = max_step_;
+  ws.pad = pad;
+  ws.ldg = ldt;
+  ws.ldt = ldt;
+  // Zeros everywhere: the padding must stay zero/finite, and entries a band DP does not
+  // refresh must be finite (they only reach cells outside the band, which are reset).
+  ws.gram.assign(static_cast<std::size_t>(n) * ws.ldg, 0.0f);
+  ws.table.assign(static_cast<std::size_t>(n + 1) * ldt, kUnreached);
+  ws.arg.assign(static_cast<std::size_t>(n + 1) * ldt, 0);
+  ws.tap_off.resize(taps_.size());
+  for (std::size_t p = 0; p < taps_.size(); ++p) ws.tap_off[p] = taps_[p].dk * ws.ldg + taps_[p].dl;
+}
+
+void DpKernel::band_gram_columns(const DpBand& band, int n, int k, int& first, int& last) const {
+  first = std::clamp(band.lo[std::max(0, k - max_step_ + 1)], 0, n);
+  last = std::clamp(band.hi[std::min(n, k + max_step_)], first, n);
 }
 
 bool DpKernel::solve(const float* gram, int n, int ld, const DpBand* band, DpWorkspace& ws,
                      DpPath& path) const {
   if (n < 2) throw InputError("DpKernel::solve: N must be >= 2, got " + std::to_string(n));
   if (ld < n) throw InputError("DpKernel::solve: row stride smaller than N");
-  if (band &&
-      (static_cast<int>(band->lo.size()) != n + 1 || static_cast<int>(band->hi.size()) != n + 1))
-    throw InputError("DpKernel::solve: band must have N+1 rows");
-  // Padded copies: gram rows of stride ldg (zero columns past N), table rows of stride ldt.
-  const int ldg = n + 16;
-  const int ldt = n + 1 + 16;
-  const std::size_t gsize = static_cast<std::size_t>(n) * ldg;
-  if (ws.gram.size() < gsize) ws.gram.assign(gsize, 0.0f);
-  for (int k = 0; k < n; ++k) {
-    float* dst = ws.gram.data() + static_cast<std::size_t>(k) * ldg;
+  prepare(n, ws);
+  for (int k = 0; k < n; ++k)
     std::copy(gram + static_cast<std::size_t>(k) * ld, gram + static_cast<std::size_t>(k) * ld + n,
-              dst);
-    std::fill(dst + n, dst + ldg, 0.0f);
+              ws.gram_row(k));
+  return solve_prepared(n, band, ws, path);
+}
+
+bool DpKernel::solve_prepared(int n, const DpBand* band, DpWorkspace& ws, DpPath& path) const {
+  if (ws.n != n || ws.max_step != max_step_)
+    throw InputError("DpKernel::solve_prepared: workspace not prepared for this N");
+  if (band) {
+    if (static_cast<int>(band->lo.size()) != n + 1 || static_cast<int>(band->hi.size()) != n + 1)
+      throw InputError("DpKernel::solve: band must have N+1 rows");
+    for (int i = 0; i <= n; ++i) {
+      if (band->lo[i] < 0 || band->hi[i] > n ||
+          (i > 0 && (band->lo[i] < band->lo[i - 1] || band->hi[i] < band->hi[i - 1])))
+        throw InputError("DpKernel::solve: band bounds must be non-decreasing within [0, N] (row " +
+                         std::to_string(i) + ")");
+    }
   }
-  const std::size_t tsize = static_cast<std::size_t>(n + 1) * ldt;
-  if (ws.table.size() < tsize) ws.table.resize(tsize);
-  const std::size_t cells = static_cast<std::size_t>(n + 1) * (n + 1);
-  if (ws.arg.size() < cells) ws.arg.resize(cells);
-  if (ws.argrow.size() < static_cast<std::size_t>(ldt)) ws.argrow.resize(ldt);
-  dp_rows(ws.gram.data(), n, ldg, band ? band->lo.data() : nullptr,
-          band ? band->hi.data() : nullptr, steps_.data(), static_cast<int>(steps_.size()),
-          taps_.data(), ws.table.data(), ldt, ws.arg.data(), ws.argrow.data());
-  const float final_value = ws.table[static_cast<std::size_t>(n) * ldt + n];
+  DpProblem p;
+  p.gram = ws.gram.data() + ws.pad;
+  p.n = n;
+  p.ldg = ws.ldg;
+  p.ldt = ws.ldt;
+  p.m = max_step_;
+  p.lo = band ? band->lo.data() : nullptr;
+  p.hi = band ? band->hi.data() : nullptr;
+  p.steps = steps_.data();
+  p.steps_upto_a = steps_upto_a_.data();
+  p.taps = taps_.data();
+  p.tap_off = ws.tap_off.data();
+  p.table = ws.table.data() + ws.pad;
+  p.arg = ws.arg.data();
+  dp_rows(isa_, p);
+  const float final_value = p.table[static_cast<std::size_t>(n) * ws.ldt + n];
   if (!(final_value > 0.5f * kUnreached)) return false;
   path.i.clear();
   path.j.clear();
@@ -181,7 +326,7 @@ bool DpKernel::solve(const float* gram, int n, int ld, const DpBand* band, DpWor
   while (i > 0 || j > 0) {
     path.i.push_back(i);
     path.j.push_back(j);
-    const DpStep& st = steps_[ws.arg[static_cast<std::size_t>(i) * (n + 1) + j]];
+    const DpStep& st = steps_[ws.arg[static_cast<std::size_t>(i) * ws.ldt + j]];
     i -= st.a;
     j -= st.b;
     if (i < 0 || j < 0) throw SolverError("DpKernel::solve: broken back-pointer chain");

@@ -31,12 +31,22 @@ DpPairSolver::DpPairSolver(const SrvfCurve& source, const SrvfCurve& target, con
       n_(source.size()),
       rigid_(rigid_shift_table(source, target)),
       evaluator_(source.q_complex, target.q_complex),
-      gram_(static_cast<std::size_t>(n_) * n_),
       rot_x_(n_),
-      rot_y_(n_) {}
+      rot_y_(n_),
+      src_x_(n_),
+      src_y_(n_) {
+  for (int k = 0; k < n_; ++k) {
+    src_x_[k] = static_cast<float>(source.q_complex[k].real());
+    src_y_[k] = static_cast<float>(source.q_complex[k].imag());
+  }
+}
 
-void DpPairSolver::build_gram(int seed, double theta) {
-  // G_kl = <z1_k, R_θ z2_{(l+seed) mod N}> = x1_k·xr_l + y1_k·yr_l, zr = e^{iθ} z2 shifted.
+void DpPairSolver::build_gram(int seed, double theta, const DpBand* band) {
+  // G_kl = <z1_k, R_θ z2_{(l+seed) mod N}> = x1_k·xr_l + y1_k·yr_l, zr = e^{iθ} z2 shifted,
+  // written straight into the kernel's padded layout. For a strip DP only the entries a path
+  // in the strip can use are refreshed (DpKernel::band_gram_columns), so the cost follows the
+  // strip width, not N².
+  kernel_.prepare(n_, workspace_);
   const Complex rot = std::polar(1.0, theta);
   for (int l = 0; l < n_; ++l) {
     const Complex zr = rot * target_.q_complex[(l + seed) % n_];
@@ -44,10 +54,11 @@ void DpPairSolver::build_gram(int seed, double theta) {
     rot_y_[l] = static_cast<float>(zr.imag());
   }
   for (int k = 0; k < n_; ++k) {
-    const float x1 = static_cast<float>(source_.q_complex[k].real());
-    const float y1 = static_cast<float>(source_.q_complex[k].imag());
-    float* row = gram_.data() + static_cast<std::size_t>(k) * n_;
-    for (int l = 0; l < n_; ++l) row[l] = x1 * rot_x_[l] + y1 * rot_y_[l];
+    const float x1 = src_x_[k], y1 = src_y_[k];
+    int first = 0, last = n_;
+    if (band) kernel_.band_gram_columns(*band, n_, k, first, last);
+    float* __restrict row = workspace_.gram_row(k);
+    for (int l = first; l < last; ++l) row[l] = x1 * rot_x_[l] + y1 * rot_y_[l];
   }
 }
 
@@ -64,23 +75,138 @@ SeedCandidate DpPairSolver::score_warp(int seed, const Eigen::VectorXd& gamma) c
 SeedCandidate DpPairSolver::solve_seed(int seed, double theta, int rounds, const DpBand* band) {
   seed = ((seed % n_) + n_) % n_;
   SeedCandidate best;
-  double th = theta;
+  // Rotation rounds: θ ↦ T(θ) = -arg C(γ_DP(θ)) (the closed-form refit of the DP path at θ)
+  // is coordinate ascent, and on MPEG-7 it converges slowly (each round moves θ by a fraction
+  // of the remaining distance; ~7 rounds per seed on average). The next θ is therefore the
+  // secant step on the fixed-point residual f(θ) = T(θ) - θ (Aitken extrapolation) when the
+  // last two residuals point the same way and shrink, else the plain refit θ. Every DP path
+  // is scored exactly with its own refit θ and the best is kept, so the extrapolation can
+  // only add candidates, never lose one.
+  double th = theta, prev_f = 0.0;
   for (int r = 0; r < std::max(1, rounds); ++r) {
-    build_gram(seed, th);
-    bool ok = kernel_.solve(gram_.data(), n_, n_, r == 0 ? band : nullptr, workspace_, path_);
+    const DpBand* b = r == 0 ? band : nullptr;
+    build_gram(seed, th, b);
+    bool ok = kernel_.solve_prepared(n_, b, workspace_, path_);
     ++dp_calls_;
     if (!ok) {
-      ok = kernel_.solve(gram_.data(), n_, n_, nullptr, workspace_, path_);
+      if (!b) throw SolverError("DpPairSolver: no DP path on the full grid");
+      build_gram(seed, th, nullptr);
+      ok = kernel_.solve_prepared(n_, nullptr, workspace_, path_);
       ++dp_calls_;
       if (!ok) throw SolverError("DpPairSolver: no DP path on the full grid");
     }
     SeedCandidate c = score_warp(seed, path_to_gamma(path_, n_));
-    const bool moved = std::abs(std::remainder(c.theta - th, 2.0 * M_PI)) > 1e-9;
+    const double f = std::remainder(c.theta - th, 2.0 * M_PI);
+    const bool improved = c.score > best.score + kRoundTolerance;
     if (c.score > best.score) best = std::move(c);
-    if (!moved) break;
-    th = best.theta;
+    // Stop when θ is a fixed point or the round gained nothing.
+    if (std::abs(f) <= 1e-9 || !improved) break;
+    double next = th + f;
+    if (r > 0 && f * prev_f > 0.0 && std::abs(f) < std::abs(prev_f)) {
+      const double ratio = f / prev_f;  // in (0,1): linear convergence rate of the plain step
+      next = th + std::min(f / (1.0 - ratio), kMaxExtrapolation * f);
+    }
+    prev_f = f;
+    th = next;
   }
   return best;
+}
+
+SeedCandidate DpPairSolver::polish_rotation(const SeedCandidate& c,
+                                            const std::vector<double>& offsets, int rounds) {
+  SeedCandidate best = c;
+  for (double d : offsets) {
+    SeedCandidate t = solve_seed(c.seed, c.theta + d, 1);
+    if (t.score > best.score) best = std::move(t);
+  }
+  if (best.score > c.score && rounds > 0) {
+    SeedCandidate t = solve_seed(best.seed, best.theta, rounds);
+    if (t.score > best.score) best = std::move(t);
+  }
+  return best;
+}
+
+void DpPairSolver::set_coarse(int coarse_n) {
+  if (coarse_n < 2 || coarse_n > n_)
+    throw InputError("DpPairSolver::set_coarse: coarse size must be in [2, N = " +
+                     std::to_string(n_) + "], got " + std::to_string(coarse_n));
+  nc_ = coarse_n;
+  block_start_.resize(nc_ + 1);
+  for (int c = 0; c <= nc_; ++c)
+    block_start_[c] = static_cast<int>((static_cast<long>(c) * n_ + nc_ - 1) / nc_);
+  src_c_.assign(nc_, Complex(0.0));
+  tgt_c_.assign(nc_, Complex(0.0));
+  tgt_c_cum_.assign(nc_ + 1, Complex(0.0));
+  src_cx_.resize(nc_);
+  src_cy_.resize(nc_);
+  rot_cx_.resize(nc_);
+  rot_cy_.resize(nc_);
+  // L2 projection onto coarse cells: the mean of the fine cells in each block.
+  for (int c = 0; c < nc_; ++c) {
+    Complex sum = 0.0;
+    for (int k = block_start_[c]; k < block_start_[c + 1]; ++k) sum += source_.q_complex[k];
+    src_c_[c] = sum / static_cast<double>(block_start_[c + 1] - block_start_[c]);
+    src_cx_[c] = static_cast<float>(src_c_[c].real());
+    src_cy_[c] = static_cast<float>(src_c_[c].imag());
+  }
+  kernel_.prepare(nc_, workspace_c_);
+}
+
+SeedCandidate DpPairSolver::solve_coarse(int seed, double theta) {
+  if (nc_ == 0) throw InputError("DpPairSolver::solve_coarse: call set_coarse() first");
+  seed = ((seed % n_) + n_) % n_;
+  // Coarse target of the rolled curve, rotated; its running integral for the refit.
+  const Complex rot = std::polar(1.0, theta);
+  for (int c = 0; c < nc_; ++c) {
+    Complex sum = 0.0;
+    for (int k = block_start_[c]; k < block_start_[c + 1]; ++k)
+      sum += target_.q_complex[(k + seed) % n_];
+    tgt_c_[c] = sum / static_cast<double>(block_start_[c + 1] - block_start_[c]);
+    tgt_c_cum_[c + 1] = tgt_c_cum_[c] + tgt_c_[c];
+    const Complex zr = rot * tgt_c_[c];
+    rot_cx_[c] = static_cast<float>(zr.real());
+    rot_cy_[c] = static_cast<float>(zr.imag());
+  }
+  kernel_.prepare(nc_, workspace_c_);
+  for (int k = 0; k < nc_; ++k) {
+    float* __restrict row = workspace_c_.gram_row(k);
+    const float x1 = src_cx_[k], y1 = src_cy_[k];
+    for (int l = 0; l < nc_; ++l) row[l] = x1 * rot_cx_[l] + y1 * rot_cy_[l];
+  }
+  if (!kernel_.solve_prepared(nc_, nullptr, workspace_c_, path_c_))
+    throw SolverError("DpPairSolver: no DP path on the coarse grid");
+  ++dp_calls_;
+  // Refit: C = Σ_k conj(z1_k) ΔU_k / sqrt(δ_k) along the path (warp.h), U the running
+  // integral of the coarse target; segment (a,b) gives each of its a source cells δ = b/a.
+  Complex corr = 0.0;
+  auto running = [&](double x) {
+    const int cell = std::min(static_cast<int>(x), nc_ - 1);
+    return tgt_c_cum_[cell] + (x - cell) * tgt_c_[cell];
+  };
+  for (std::size_t m = 0; m + 1 < path_c_.i.size(); ++m) {
+    const int i0 = path_c_.i[m], a = path_c_.i[m + 1] - i0;
+    const int j0 = path_c_.j[m], b = path_c_.j[m + 1] - j0;
+    const double slope = static_cast<double>(b) / a, inv_sqrt = 1.0 / std::sqrt(slope);
+    for (int k = 0; k < a; ++k) {
+      const Complex du = running(j0 + slope * (k + 1)) - running(j0 + slope * k);
+      corr += std::conj(src_c_[i0 + k]) * du * inv_sqrt;
+    }
+  }
+  SeedCandidate c;
+  c.seed = seed;
+  c.theta = best_rotation(corr);  // corr is taken with the unrotated target cells
+  c.score = std::abs(corr) / nc_;
+  // Coarse warp γc(K/Nc) interpolated at the fine samples t = i/N.
+  const Eigen::VectorXd gc = path_to_gamma(path_c_, nc_);
+  c.gamma.resize(n_ + 1);
+  for (int i = 0; i <= n_; ++i) {
+    const double pos = static_cast<double>(i) * nc_ / n_;
+    const int k = std::min(static_cast<int>(pos), nc_ - 1);
+    c.gamma[i] = gc[k] + (pos - k) * (gc[k + 1] - gc[k]);
+  }
+  c.gamma[0] = 0.0;
+  c.gamma[n_] = 1.0;
+  return c;
 }
 
 void finish_result(RegistrationResult& r) {

@@ -7,6 +7,7 @@
 #include "fdaqc/config/yaml_fields.h"
 #include "fdaqc/core/errors.h"
 #include "fdaqc/io/csv.h"
+#include "fdaqc/io/efd.h"
 #include "fdaqc/io/identifly.h"
 #include "fdaqc/io/image.h"
 #include "io_util.h"
@@ -62,10 +63,19 @@ struct Cache {
   std::map<std::string, std::vector<NamedLandmarks>> landmarks;
   std::map<std::string, std::map<std::string, std::vector<int>>> indices;
   std::map<std::string, std::optional<IdentiFlyData>> identifly;
+  std::map<std::string, std::vector<EfdRecord>> efd;  ///< EFD tables (empty: an outline CSV)
 
   const std::vector<TpsRecord>& tps_records(const fs::path& p) {
     auto it = tps.find(p.string());
     if (it == tps.end()) it = tps.emplace(p.string(), read_tps(p, options.tps)).first;
+    return it->second;
+  }
+  /// The records of an EFD table, or an empty list if `p` is an ordinary outline CSV.
+  const std::vector<EfdRecord>& efd_records(const fs::path& p) {
+    auto it = efd.find(p.string());
+    if (it == efd.end())
+      it = efd.emplace(p.string(), is_efd_table(p) ? read_efd_table(p) : std::vector<EfdRecord>{})
+               .first;
     return it->second;
   }
   const std::vector<NamedOutline>& outline_shapes(const fs::path& p) {
@@ -173,6 +183,14 @@ Specimen load_entry(const Entry& e, Cache& cache, SpecimenLoadNote& note) {
       scale = *outline_record->scale;
       scale_source = "tps";
     }
+  } else if (const auto& efd = cache.efd_records(os.path); !efd.empty()) {
+    // An EFD table (io/efd.h): rebuild the outline from the row's descriptors.
+    const std::string& sel = os.selector.empty() ? e.id : os.selector;
+    const EfdRecord* rec = efd.size() == 1 && os.selector.empty()
+                               ? &efd.front()
+                               : find_by_id(efd, sel, [](auto& r) { return r.id; });
+    if (!rec) throw InputError(os.path.string() + ": no EFD record with id " + detail::quoted(sel));
+    curve = efd_outline(*rec);
   } else {
     const auto& shapes = cache.outline_shapes(os.path);
     const NamedOutline* shape = nullptr;
@@ -422,7 +440,7 @@ std::vector<Specimen> load_dataset(const fs::path& manifest, const DatasetOption
   const Manifest m = read_manifest(manifest);
   if (m.table.rows.empty()) throw InputError(manifest.string() + ": manifest has no specimens");
   const fs::path base = manifest.parent_path();
-  Cache cache{options, {}, {}, {}, {}, {}};
+  Cache cache{options, {}, {}, {}, {}, {}, {}};
   std::vector<Specimen> out;
   std::vector<int> lines;
   std::vector<SpecimenLoadNote> notes;
@@ -483,7 +501,7 @@ std::vector<Specimen> load_dataset(const fs::path& manifest, const DatasetOption
 Specimen load_specimen(const std::string& spec, const DatasetOptions& options,
                        SpecimenLoadNote* note) {
   config::validate_options(options);
-  Cache cache{options, {}, {}, {}, {}, {}};
+  Cache cache{options, {}, {}, {}, {}, {}, {}};
   SpecimenLoadNote local;
   SpecimenLoadNote& n = note ? *note : local;
   const Source s = split_source(spec, "");

@@ -1,6 +1,7 @@
 #include "fdaqc/pipeline/resolve.h"
 
 #include "fdaqc/config/yaml_fields.h"
+#include "fdaqc/pipeline/map_task.h"
 
 namespace fdaqc {
 
@@ -23,6 +24,11 @@ ResolvedPipeline resolve_pipeline(const LoadedConfig& loaded, const Registries& 
   ResolvedPipeline out;
   out.resolved = config::write_options(c);
   out.resolved["dataset"]["manifest"] = resolve_path(loaded, c.dataset.manifest);
+  if (c.task == "map") {
+    // Checked here so that a map config without its pair fails before a run folder exists.
+    out.resolved["map"]["source"] = resolve_specimen_reference(loaded, c.map.source, "map.source");
+    out.resolved["map"]["target"] = resolve_specimen_reference(loaded, c.map.target, "map.target");
+  }
   out.registrar = make(registries.registrars, c.registrar, loaded.file, out.resolved, "registrar");
   out.mesher = make(registries.meshers, c.mesher, loaded.file, out.resolved, "mesher");
   out.beltrami_solver = make(registries.beltrami_solvers, c.beltrami_solver, loaded.file,

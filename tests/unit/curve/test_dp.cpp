@@ -172,3 +172,91 @@ TEST_CASE("WarpEvaluator gradient matches finite differences", "[curve]") {
                        .margin(1e-7));
   }
 }
+
+TEST_CASE("every DP kernel build (generic, AVX2, AVX-512) chooses the same path", "[curve]") {
+  // Same per-cell operation order in every build (dp.cpp): AVX2 and AVX-512 (both with FMA)
+  // give bitwise equal scores; the generic SSE2 build rounds without FMA, so its score agrees
+  // to float precision. Paths must agree (random data has no near-ties), on the full grid and
+  // in a strip, for step sets whose taps straddle vector blocks.
+  std::mt19937 rng(21);
+  for (int n : {37, 100, 203}) {
+    const auto z1 = random_cells(n, rng), z2 = random_cells(n, rng);
+    const auto g = gram(z1, z2);
+    for (int m : {3, 7, 10}) {
+      const DpKernel ref(m, DpIsa::kGeneric);
+      DpWorkspace ws;
+      DpPath full_ref, strip_ref;
+      REQUIRE(ref.solve(g.data(), n, n, nullptr, ws, full_ref));
+      Eigen::VectorXd g0(n + 1);
+      for (int i = 0; i <= n; ++i) g0[i] = std::pow(double(i) / n, 1.2);
+      const DpBand band = band_around(g0, 0, 6);
+      REQUIRE(ref.solve(g.data(), n, n, &band, ws, strip_ref));
+      DpPath full_avx2, strip_avx2;
+      for (DpIsa isa : {DpIsa::kAvx2, DpIsa::kAvx512}) {
+        if (!DpKernel::isa_available(isa)) continue;
+        INFO("N = " << n << ", M = " << m << ", " << DpKernel::isa_name(isa));
+        const DpKernel k(m, isa);
+        DpWorkspace w;
+        DpPath full, strip;
+        REQUIRE(k.solve(g.data(), n, n, nullptr, w, full));
+        CHECK(full.i == full_ref.i);
+        CHECK(full.j == full_ref.j);
+        CHECK(full.score == Approx(full_ref.score).epsilon(1e-6));
+        REQUIRE(k.solve(g.data(), n, n, &band, w, strip));
+        if (isa == DpIsa::kAvx2) {
+          full_avx2 = full;
+          strip_avx2 = strip;
+        } else if (!full_avx2.i.empty()) {
+          CHECK(full.score == full_avx2.score);
+          CHECK(strip.score == strip_avx2.score);
+        }
+        CHECK(strip.i == strip_ref.i);
+        CHECK(strip.j == strip_ref.j);
+        CHECK(strip.score == Approx(strip_ref.score).epsilon(1e-6));
+      }
+    }
+  }
+}
+
+TEST_CASE("strip DP reads only the Gram entries band_gram_columns names", "[curve]") {
+  // The registrars refresh only those entries before a strip DP (the others hold values of an
+  // earlier seed): fill everything else with large finite garbage and the path must not change.
+  std::mt19937 rng(8);
+  const int n = 120;
+  const auto z1 = random_cells(n, rng), z2 = random_cells(n, rng);
+  const auto g = gram(z1, z2);
+  Eigen::VectorXd g0(n + 1);
+  for (int i = 0; i <= n; ++i) g0[i] = double(i) / n + 0.05 * std::sin(2 * M_PI * i / n);
+  const DpBand band = band_around(g0, 3, 8);
+  const DpKernel kernel(7);
+  DpWorkspace ws;
+  DpPath clean, dirty;
+  REQUIRE(kernel.solve(g.data(), n, n, &band, ws, clean));
+  kernel.prepare(n, ws);
+  std::uniform_real_distribution<float> junk(50.0f, 100.0f);
+  for (int k = 0; k < n; ++k) {
+    int first = 0, last = 0;
+    kernel.band_gram_columns(band, n, k, first, last);
+    float* row = ws.gram_row(k);
+    for (int l = 0; l < n; ++l) row[l] = (l >= first && l < last) ? g[k * n + l] : junk(rng);
+  }
+  REQUIRE(kernel.solve_prepared(n, &band, ws, dirty));
+  CHECK(dirty.i == clean.i);
+  CHECK(dirty.j == clean.j);
+  CHECK(dirty.score == clean.score);
+}
+
+TEST_CASE("DP rejects non-monotone bands and unprepared workspaces", "[curve]") {
+  const int n = 20;
+  std::vector<float> g(n * n, 1.0f);
+  const DpKernel kernel(4);
+  DpWorkspace ws;
+  DpPath path;
+  DpBand band = band_around(Eigen::VectorXd::LinSpaced(n + 1, 0.0, 1.0), 0, 3);
+  band.lo[10] = band.lo[11] + 1;
+  CHECK_THROWS_WITH(kernel.solve(g.data(), n, n, &band, ws, path),
+                    Catch::Contains("non-decreasing") && Catch::Contains("row 11"));
+  DpWorkspace fresh;
+  CHECK_THROWS_WITH(kernel.solve_prepared(n, nullptr, fresh, path),
+                    Catch::Contains("not prepared"));
+}

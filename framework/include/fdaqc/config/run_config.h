@@ -57,11 +57,51 @@ struct AnalysisOptions {
   }
 };
 
+/// Options of the `map` task (paper §4.1): the FDA-QC map of one ordered pair.
+struct MapTaskOptions {
+  /// Specimen references: an id of dataset.manifest, or an outline file, image or
+  /// `manifest.csv#id` (relative to the config file), as for `fdaqc map`.
+  std::string source;
+  std::string target;
+  bool figures = true;  ///< correspondence and map figures (the paper's leaf-mapping figure)
+  bool meshes = true;   ///< source and mapped meshes (PLY with |μ| per face, OBJ)
+  template <class V>
+  void visit(V& v) {
+    v.field("source", source,
+            "source specimen: an id of dataset.manifest, or an outline file, image or "
+            "manifest.csv#id (relative to the config file)");
+    v.field("target", target, "target specimen (as source)");
+    v.field("figures", figures, "write the correspondence and map figures");
+    v.field("meshes", meshes, "write the source and mapped meshes (PLY, OBJ)");
+  }
+};
+
+/// Options of the `morph` task (paper §3.2, SPEC §6; docs/morphing.md): one pair, or a series
+/// morphed pair by pair (series[0] → series[1] → ...), specimens named by their manifest id.
+struct MorphTaskOptions {
+  std::string source;               ///< id of the source specimen (with `target`)
+  std::string target;               ///< id of the target specimen
+  std::vector<std::string> series;  ///< ≥ 2 ids morphed consecutively (instead of source/target)
+  int steps = 5;                    ///< K: frames at τ = k/K, k = 0..K
+  bool figures = true;              ///< morph sequence and growth-map figures
+  template <class V>
+  void visit(V& v) {
+    v.field("source", source, "source specimen id (manifest id); with target");
+    v.field("target", target, "target specimen id (manifest id)");
+    v.field("series", series, "specimen ids morphed consecutively (instead of source/target)");
+    v.field("steps", steps, "number of morph steps K (frames at tau = k/K)",
+            config::Range{1, 1000});
+    v.field("figures", figures, "write the morph sequence and growth-map figures");
+  }
+};
+
 struct RunConfig {
   std::string task = "inspect";  ///< inspect | map | morph | analyze
   DatasetConfig dataset;
   InspectOptions inspect;
+  MapTaskOptions map;
   AnalysisOptions analysis;
+  MorphTaskOptions morph;
   config::PluginSlot registrar{"shift_sparse_dp", {}, {}, "registrar"};
   config::PluginSlot mesher{"distmesh", {}, {}, "mesher"};
   config::PluginSlot beltrami_solver{"lbs_cholmod", {}, {}, "beltrami_solver"};
@@ -76,7 +116,9 @@ struct RunConfig {
     v.choice("task", task, "what the run does", {"inspect", "map", "morph", "analyze"});
     v.field("dataset", dataset, "the collection to load");
     v.field("inspect", inspect, "options of the inspect task");
+    v.field("map", map, "options of the map task");
     v.field("analysis", analysis, "options of the analyze task");
+    v.field("morph", morph, "options of the morph task");
     v.field("registrar", registrar, "boundary registrar plugin (fdaqc plugins)");
     v.field("mesher", mesher, "mesher plugin");
     v.field("beltrami_solver", beltrami_solver, "Linear Beltrami Solver plugin");

@@ -7,7 +7,8 @@
 // columns are errors). Paths are relative to the manifest's folder.
 // - outline: an image (png, jpg, tif, ...), an outline CSV (`file.csv` or `file.csv#shape_id`),
 //   or a TPS record (`file.tps#ID` or `file.tps#index`, using its first OUTLINES= block, else
-//   its first CURVES= block).
+//   its first CURVES= block), or one row of an elliptic Fourier descriptor table
+//   (`efd.csv#id`, recognised by its a1,b1,c1,d1 header columns; io/efd.h).
 // - landmarks: empty; `identifly` (the IdentiFly chunk of the outline image); an image path
 //   (its IdentiFly chunk); a landmark CSV (`file.csv[#id]`, default id = the specimen id); or a
 //   TPS (`file.tps[#ID|#index]`, default: the outline's own record if the outline comes from

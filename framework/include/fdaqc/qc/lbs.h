@@ -58,6 +58,9 @@ class LbsAssembly {
   Eigen::SparseMatrix<double>& reduced_matrix() { return kii_; }
   /// K_IC, #I by #C (columns in the order of `constrained`).
   const Eigen::SparseMatrix<double>& coupling_matrix() const { return kic_; }
+  /// Mutable values (the pattern must not change): lets a solver that caches several μ restore
+  /// the K_IC values of the factor it uses.
+  Eigen::SparseMatrix<double>& coupling_matrix() { return kic_; }
 
   /// rhs = -K_IC g (#I by 2) for the constrained values g (#C by 2). Throws InputError on a
   /// size mismatch or non-finite values. rhs must already be #I by 2 to avoid allocation.

@@ -1,0 +1,22 @@
+# The shape-analysis experiment on a labelled outline collection: 48 Kew leaf silhouettes
+# (12 species x 4, no landmarks), 2,256 ordered maps, where the boundary term matters. Same
+# settings as configs/examples/kew_leaves_analysis.yaml; writes the matrices, the beta sweep,
+# clusters at beta*, scores, PERMANOVA and the MDS plot.
+#   fdaqc run configs/experiments/kew_leaves_analysis.yaml --out runs/kew_leaves_analysis
+# Paths are relative to this file.
+task: analyze
+dataset:
+  manifest: ../../data/kew_leaves/manifest.csv
+  n_samples: 200
+  loading:
+    # Opening by 3 px removes the thin petioles: at 200 samples their two sides would cross.
+    image: {open_radius: 3}
+registrar: {type: shift_sparse_dp}
+mesher: {type: distmesh}
+beltrami_solver: {type: lbs_cholmod}
+overlap_corrector: {type: truncate_smooth}
+clusterer: {type: gen_communities}
+metrics:
+  - {type: teichmuller_mean}
+analysis:
+  permutations: 999

@@ -1,0 +1,49 @@
+#pragma once
+// The `map` task of a run config (paper §3.1 and the leaf-mapping experiment of §4.1): the
+// FDA-QC map of one ordered pair named in `map.source` / `map.target`, with the same outputs
+// as `fdaqc map` (meshes, μ per face, correspondence and map figures, summary.json).
+#include <string>
+
+#include "fdaqc/config/run_config.h"
+#include "fdaqc/pipeline/resolve.h"
+#include "fdaqc/pipeline/run_folder.h"
+
+namespace fdaqc {
+
+/// What one map gave: the quality measures and times an experiment or an ablation tabulates.
+struct MapTaskSummary {
+  std::string source;  ///< specimen ids
+  std::string target;
+  double d_fda = 0.0;       ///< elastic boundary distance (rad)
+  double d_qc = 0.0;        ///< mean |μ| over the source faces
+  double max_abs_mu = 0.0;  ///< over faces with finite μ
+  int flipped_faces = 0;    ///< faces with |μ| ≥ 1 in the final map
+  bool bijective = false;   ///< no flipped face and the boundary mapped in order
+  int iterations = 0;       ///< overlap-corrector iterations after the first solve
+  std::string branch;       ///< corrector branch (no_overlap, corrected, fallback_..., ...)
+  std::string status;       ///< map status (success, fallback, no_convergence, ...)
+  int landmarks = 0;        ///< interior landmarks used as constraints
+  double landmark_residual_max = 0.0;   ///< target units; 0 without landmarks
+  double landmark_residual_mean = 0.0;  ///< target units; 0 without landmarks
+  int n_vertices = 0;                   ///< source mesh
+  int n_faces = 0;
+  double min_angle_deg = 0.0;
+  double mesh_ms = 0.0;          ///< meshing of source + target
+  double registration_ms = 0.0;  ///< boundary registration
+  double lbs_prepare_ms = 0.0;   ///< LBS systems of the source
+  double map_ms = 0.0;           ///< LBS solve(s) + overlap correction
+};
+
+/// The specimen spec (for io::load_specimen) a `map.source` / `map.target` reference names:
+/// `path#id` and file paths are taken relative to the config file; a bare name that is not an
+/// existing file is an id of `dataset.manifest`. Throws ConfigError naming the config file and
+/// key if the reference is empty, or is a bare id while dataset.manifest is not set.
+std::string resolve_specimen_reference(const LoadedConfig& loaded, const std::string& reference,
+                                       const std::string& key);
+
+/// Runs the map task into `folder` and returns its summary (also written as summary.json).
+/// Throws InputError / IOError naming the specimen or file for bad input.
+MapTaskSummary run_map_task(const LoadedConfig& loaded, const ResolvedPipeline& pipeline,
+                            RunFolder& folder);
+
+}  // namespace fdaqc

@@ -1,0 +1,434 @@
+// Morph outputs, figures and the morph task (morph/morph_run.h).
+#include "fdaqc/morph/morph_run.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <sstream>
+
+#include "fdaqc/config/yaml_fields.h"
+#include "fdaqc/core/atomic_file.h"
+#include "fdaqc/core/errors.h"
+#include "fdaqc/io/csv.h"
+#include "fdaqc/io/dataset.h"
+#include "fdaqc/mesh/geometry.h"
+#include "fdaqc/mesh/openmesh_adapter.h"
+#include "fdaqc/pipeline/figures.h"
+#include "fdaqc/pipeline/progress.h"
+#include "fdaqc/qc/beltrami.h"
+#include "fdaqc/viz/figure.h"
+
+namespace fdaqc {
+
+namespace {
+
+std::string num(double x) { return std::isfinite(x) ? config::shortest_double(x) : ""; }
+
+/// `count` indices from 0..n-1, evenly spread, first and last included.
+std::vector<int> spread(int n, int count) {
+  std::vector<int> out;
+  if (n <= count) {
+    for (int i = 0; i < n; ++i) out.push_back(i);
+    return out;
+  }
+  for (int j = 0; j < count; ++j) {
+    const int i = static_cast<int>(std::lround(static_cast<double>(j) * (n - 1) / (count - 1)));
+    if (out.empty() || out.back() != i) out.push_back(i);
+  }
+  return out;
+}
+
+/// The q-quantile of the finite values (0 if none).
+double quantile(const Eigen::VectorXd& v, double q) {
+  std::vector<double> x;
+  x.reserve(static_cast<size_t>(v.size()));
+  for (Eigen::Index i = 0; i < v.size(); ++i)
+    if (std::isfinite(v(i))) x.push_back(v(i));
+  if (x.empty()) return 0.0;
+  const auto k = static_cast<size_t>(std::clamp(q, 0.0, 1.0) * static_cast<double>(x.size() - 1));
+  std::nth_element(x.begin(), x.begin() + static_cast<std::ptrdiff_t>(k), x.end());
+  return x[k];
+}
+
+std::string tau_label(double tau) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g", tau);
+  return buf;
+}
+
+TriMesh at_frame(const TriMesh& mesh, const MorphFrame& frame) {
+  TriMesh m = mesh;
+  m.vertices = frame.vertices;
+  return m;
+}
+
+}  // namespace
+
+void write_morph_sequence_figure(const TriMesh& mesh, const MorphResult& morph,
+                                 const std::string& title, const std::filesystem::path& stem,
+                                 int max_panels) {
+  const std::vector<int> shown = spread(static_cast<int>(morph.frames.size()), max_panels);
+  const int cols = static_cast<int>(shown.size());
+  viz::Figure fig(
+      {.width = std::max(600, 270 * cols), .height = 380, .cols = cols, .title = title});
+  for (int c = 0; c < cols; ++c) {
+    const MorphFrame& f = morph.frames[static_cast<size_t>(shown[static_cast<size_t>(c)])];
+    viz::Panel& p = fig.panel(c);
+    p.set_title("tau = " + tau_label(f.tau) +
+                (f.flipped_faces ? " (" + std::to_string(f.flipped_faces) + " flipped)" : ""));
+    p.mesh_wireframe(at_frame(mesh, f), {.color = viz::RGBA::hex(0x2F5D3A, 0.55), .width = 0.35},
+                     viz::RGBA::hex(0xCFE8C8));
+    p.outline(f.boundary, {.color = viz::RGBA::hex(0x1B4D2B), .width = 1.4});
+  }
+  fig.share_bounds();
+  fig.save_png_and_svg(stem);
+}
+
+void write_growth_maps_figure(const TriMesh& mesh, const MorphResult& morph,
+                              const std::string& title, const std::filesystem::path& stem,
+                              int max_columns) {
+  const std::vector<int> shown = spread(static_cast<int>(morph.transitions.size()), max_columns);
+  const int cols = static_cast<int>(shown.size());
+  // One scale per row over the transitions shown: Δ_A diverging around 1 (no change), Δ_p
+  // around 0; the range is the 99th percentile of the deviation so a few sliver faces do not
+  // wash out the map (values beyond it take the end colours).
+  double half_a = 1e-3, half_p = 1e-4;
+  for (int i : shown) {
+    const MorphTransition& t = morph.transitions[static_cast<size_t>(i)];
+    half_a = std::max(half_a, quantile((t.area_change.array() - 1.0).abs().matrix(), 0.99));
+    half_p = std::max(half_p, quantile(t.rotation_change.cwiseAbs(), 0.99));
+  }
+  const viz::ColorScale scale_a = viz::ColorScale::centered(1.0, half_a);
+  const viz::ColorScale scale_p = viz::ColorScale::centered(0.0, half_p);
+  viz::Figure fig({.width = std::max(700, 300 * cols + 120),
+                   .height = 700,
+                   .rows = 2,
+                   .cols = cols,
+                   .title = title});
+  const viz::LineStyle wire{.color = viz::RGBA::hex(0x222222, 0.12), .width = 0.2};
+  for (int c = 0; c < cols; ++c) {
+    const MorphTransition& t =
+        morph.transitions[static_cast<size_t>(shown[static_cast<size_t>(c)])];
+    const MorphFrame& a = morph.frames[static_cast<size_t>(t.from)];
+    const MorphFrame& b = morph.frames[static_cast<size_t>(t.to)];
+    const TriMesh m = at_frame(mesh, b);
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "tau %s -> %s: dA (area x%.3f)", tau_label(a.tau).c_str(),
+                  tau_label(b.tau).c_str(), t.outline_area_ratio);
+    viz::Panel& top = fig.panel(0, c);
+    top.set_title(buf);
+    top.mesh(m, t.area_change, scale_a, wire);
+    std::snprintf(buf, sizeof buf, "dp (mean |dp| %.3g rad)", t.mean_abs_rotation);
+    viz::Panel& bottom = fig.panel(1, c);
+    bottom.set_title(buf);
+    bottom.mesh(m, t.rotation_change, scale_p, wire);
+    if (c == cols - 1) {
+      top.colorbar(scale_a, "area change dA = det J");
+      bottom.colorbar(scale_p, "orientation change dp (rad)");
+    }
+  }
+  fig.share_bounds();
+  fig.save_png_and_svg(stem);
+}
+
+namespace {
+
+/// The series morph figure: one row per consecutive pair, its frames along the row.
+void write_series_sequence_figure(const std::vector<PreparedShape>& shapes,
+                                  const std::vector<PairMorph>& morphs, const std::string& title,
+                                  const std::filesystem::path& stem, int max_panels = 6) {
+  const int rows = static_cast<int>(morphs.size());
+  const std::vector<int> shown =
+      spread(static_cast<int>(morphs.front().morph.frames.size()), max_panels);
+  const int cols = static_cast<int>(shown.size());
+  viz::Figure fig({.width = std::max(600, 250 * cols),
+                   .height = 60 + 230 * rows,
+                   .rows = rows,
+                   .cols = cols,
+                   .title = title});
+  for (int r = 0; r < rows; ++r) {
+    const MorphResult& m = morphs[static_cast<size_t>(r)].morph;
+    const TriMesh& mesh = shapes[static_cast<size_t>(r)].mesh.mesh;
+    for (int c = 0; c < cols; ++c) {
+      const MorphFrame& f = m.frames[static_cast<size_t>(shown[static_cast<size_t>(c)])];
+      viz::Panel& p = fig.panel(r, c);
+      std::string t = "tau = " + tau_label(f.tau);
+      if (c == 0) t = shapes[static_cast<size_t>(r)].specimen->id + " -> " + t;
+      if (c == cols - 1) t += " -> " + shapes[static_cast<size_t>(r) + 1].specimen->id;
+      p.set_title(t);
+      p.mesh_wireframe(at_frame(mesh, f), {.color = viz::RGBA::hex(0x2F5D3A, 0.5), .width = 0.3},
+                       viz::RGBA::hex(0xCFE8C8));
+      p.outline(f.boundary, {.color = viz::RGBA::hex(0x1B4D2B), .width = 1.3});
+    }
+  }
+  fig.share_bounds();
+  fig.save_png_and_svg(stem);
+}
+
+/// The series growth figure: one column per consecutive pair (one developmental step), the area
+/// and orientation change of the whole step f = f_1 on the later leaf, one colour scale per row.
+/// Whole steps between successive leaves change area by large factors, so the area row shows
+/// log2 Δ_A (0 = no change, ±1 = doubling/halving), symmetric in expansion and contraction.
+void write_series_growth_figure(const std::vector<PreparedShape>& shapes,
+                                const std::vector<PairMorph>& morphs, const std::string& title,
+                                const std::filesystem::path& stem) {
+  const int cols = static_cast<int>(morphs.size());
+  std::vector<MorphTransition> steps;
+  double half_a = 1e-3, half_p = 1e-4;
+  for (int c = 0; c < cols; ++c) {
+    const TriMesh& mesh = shapes[static_cast<size_t>(c)].mesh.mesh;
+    steps.push_back(growth_fields(mesh.faces, mesh.vertices,
+                                  morphs[static_cast<size_t>(c)].morph.frames.back().vertices));
+    steps.back().area_change = steps.back().area_change.array().log() / std::log(2.0);
+    half_a = std::max(half_a, quantile(steps.back().area_change.cwiseAbs(), 0.99));
+    half_p = std::max(half_p, quantile(steps.back().rotation_change.cwiseAbs(), 0.99));
+  }
+  const viz::ColorScale scale_a = viz::ColorScale::centered(0.0, half_a);
+  const viz::ColorScale scale_p = viz::ColorScale::centered(0.0, half_p);
+  viz::Figure fig({.width = std::max(700, 300 * cols + 120),
+                   .height = 700,
+                   .rows = 2,
+                   .cols = cols,
+                   .title = title});
+  const viz::LineStyle wire{.color = viz::RGBA::hex(0x222222, 0.12), .width = 0.2};
+  for (int c = 0; c < cols; ++c) {
+    const TriMesh m = at_frame(shapes[static_cast<size_t>(c)].mesh.mesh,
+                               morphs[static_cast<size_t>(c)].morph.frames.back());
+    viz::Panel& top = fig.panel(0, c);
+    top.set_title(shapes[static_cast<size_t>(c)].specimen->id + " -> " +
+                  shapes[static_cast<size_t>(c) + 1].specimen->id + ": log2 dA");
+    top.mesh(m, steps[static_cast<size_t>(c)].area_change, scale_a, wire);
+    viz::Panel& bottom = fig.panel(1, c);
+    bottom.set_title("dp");
+    bottom.mesh(m, steps[static_cast<size_t>(c)].rotation_change, scale_p, wire);
+    if (c == cols - 1) {
+      top.colorbar(scale_a, "log2 area change (log2 det J)");
+      bottom.colorbar(scale_p, "orientation change dp (rad)");
+    }
+  }
+  fig.share_bounds();
+  fig.save_png_and_svg(stem);
+}
+
+}  // namespace
+
+nlohmann::json write_morph_outputs(RunFolder& folder, const std::string& prefix,
+                                   const PreparedShape& source, const PreparedShape& target,
+                                   const PairMorph& pm, bool figures) {
+  const TriMesh& mesh = source.mesh.mesh;
+  const MorphResult& m = pm.morph;
+  const std::string a = source.specimen ? source.specimen->id : "source";
+  const std::string b = target.specimen ? target.specimen->id : "target";
+  const int k_steps = static_cast<int>(m.transitions.size());
+  const int width = k_steps >= 100 ? 3 : 2;
+  auto frame_name = [&](int k) {
+    std::string s = std::to_string(k);
+    return std::string(static_cast<size_t>(std::max(0, width - static_cast<int>(s.size()))), '0') +
+           s;
+  };
+
+  // Meshes: f_τ with the step into the frame and the change from the source.
+  const Eigen::VectorXd ones = Eigen::VectorXd::Ones(mesh.n_faces());
+  const Eigen::VectorXd zeros = Eigen::VectorXd::Zero(mesh.n_faces());
+  for (int k = 0; k <= k_steps; ++k) {
+    const MorphFrame& f = m.frames[static_cast<size_t>(k)];
+    const MorphTransition from_source = growth_fields(mesh.faces, mesh.vertices, f.vertices);
+    const MorphTransition* step = k > 0 ? &m.transitions[static_cast<size_t>(k) - 1] : nullptr;
+    write_mesh_file(folder.file(prefix + "meshes/tau_" + frame_name(k) + ".ply"), mesh, &f.vertices,
+                    {{"abs_mu", f.mu.cwiseAbs()},
+                     {"area_change", step ? step->area_change : ones},
+                     {"rotation_change", step ? step->rotation_change : zeros},
+                     {"area_from_source", from_source.area_change},
+                     {"rotation_from_source", from_source.rotation_change}});
+  }
+
+  std::ostringstream frames;
+  frames << "frame,tau,area,outline_area,perimeter,flipped_faces,mean_abs_mu,max_abs_mu,"
+            "boundary_in_order,closure_iterations,closure_residual\n";
+  for (size_t k = 0; k < m.frames.size(); ++k) {
+    const MorphFrame& f = m.frames[k];
+    ClosedCurve outline;
+    outline.points = f.boundary;
+    const BeltramiStats s = beltrami_stats(f.mu);
+    frames << k << "," << num(f.tau) << "," << num(f.area) << "," << num(signed_area(outline))
+           << "," << num(perimeter(outline)) << "," << f.flipped_faces << "," << num(s.mean_abs)
+           << "," << num(s.max_abs) << "," << (f.boundary_in_order ? "true" : "false") << ","
+           << f.closure_iterations << "," << num(f.closure_residual) << "\n";
+  }
+  write_file_atomic(folder.file(prefix + "frames.csv"), frames.str());
+
+  std::ostringstream trans, fields;
+  trans << "step,tau_from,tau_to,outline_area_ratio,weighted_area_change,area_change_min,"
+           "area_change_median,area_change_max,mean_abs_rotation,rotation_min,rotation_max,"
+           "inverted_faces\n";
+  fields << "step,tau_from,tau_to,face,area_change,rotation_change\n";
+  for (size_t k = 0; k < m.transitions.size(); ++k) {
+    const MorphTransition& t = m.transitions[k];
+    const double t0 = m.frames[static_cast<size_t>(t.from)].tau;
+    const double t1 = m.frames[static_cast<size_t>(t.to)].tau;
+    trans << k << "," << num(t0) << "," << num(t1) << "," << num(t.outline_area_ratio) << ","
+          << num(t.weighted_area_change) << "," << num(quantile(t.area_change, 0.0)) << ","
+          << num(quantile(t.area_change, 0.5)) << "," << num(quantile(t.area_change, 1.0)) << ","
+          << num(t.mean_abs_rotation) << "," << num(quantile(t.rotation_change, 0.0)) << ","
+          << num(quantile(t.rotation_change, 1.0)) << "," << t.inverted_faces << "\n";
+    for (Eigen::Index f = 0; f < t.area_change.size(); ++f)
+      fields << k << "," << num(t0) << "," << num(t1) << "," << f << "," << num(t.area_change(f))
+             << "," << num(t.rotation_change(f)) << "\n";
+  }
+  write_file_atomic(folder.file(prefix + "transitions.csv"), trans.str());
+  write_file_atomic(folder.file(prefix + "growth_fields.csv"), fields.str());
+
+  std::ostringstream bnd;
+  bnd << "frame,tau,i,x,y\n";
+  for (size_t k = 0; k < m.frames.size(); ++k)
+    for (Eigen::Index i = 0; i < m.frames[k].boundary.rows(); ++i)
+      bnd << k << "," << num(m.frames[k].tau) << "," << i << "," << num(m.frames[k].boundary(i, 0))
+          << "," << num(m.frames[k].boundary(i, 1)) << "\n";
+  write_file_atomic(folder.file(prefix + "boundaries.csv"), bnd.str());
+
+  const MapResult& map = pm.mapping.map;
+  std::ostringstream mu;
+  mu << "face,mu_re,mu_im,abs_mu\n";
+  for (Eigen::Index f = 0; f < map.mu.size(); ++f)
+    mu << f << "," << num(map.mu(f).real()) << "," << num(map.mu(f).imag()) << ","
+       << num(std::abs(map.mu(f))) << "\n";
+  write_file_atomic(folder.file(prefix + "mu.csv"), mu.str());
+
+  if (figures) {
+    write_correspondence_figure(source.curve, target.curve, pm.mapping.registration, a + " -> " + b,
+                                folder.file(prefix + "figures/correspondence"));
+    write_morph_sequence_figure(mesh, m, a + " -> " + b + ": FDA-QC morph",
+                                folder.file(prefix + "figures/morph_sequence"));
+    write_growth_maps_figure(mesh, m, a + " -> " + b + ": local area and orientation change",
+                             folder.file(prefix + "figures/growth_maps"));
+  }
+
+  nlohmann::json j;
+  j["source"] = a;
+  j["target"] = b;
+  j["steps"] = k_steps;
+  j["d_fda"] = pm.mapping.registration.distance;
+  j["geodesic_angle"] = m.geodesic_angle;
+  j["d_qc"] = map.mean_abs_mu;
+  j["map_flipped_faces"] = map.flipped_faces;
+  j["map_branch"] = map.branch;
+  j["truncated_faces"] = m.truncated_faces;
+  j["bijective"] = m.bijective();
+  j["status"] = to_string(m.status);
+  if (!m.message.empty()) j["message"] = m.message;
+  j["n_vertices"] = mesh.n_vertices();
+  j["n_faces"] = mesh.n_faces();
+  nlohmann::json fr = nlohmann::json::array();
+  for (const MorphFrame& f : m.frames)
+    fr.push_back({{"tau", f.tau},
+                  {"area", f.area},
+                  {"flipped_faces", f.flipped_faces},
+                  {"boundary_in_order", f.boundary_in_order},
+                  {"closure_iterations", f.closure_iterations}});
+  j["frames"] = fr;
+  nlohmann::json tr = nlohmann::json::array();
+  for (const MorphTransition& t : m.transitions)
+    tr.push_back({{"tau_from", m.frames[static_cast<size_t>(t.from)].tau},
+                  {"tau_to", m.frames[static_cast<size_t>(t.to)].tau},
+                  {"outline_area_ratio", t.outline_area_ratio},
+                  {"weighted_area_change", t.weighted_area_change},
+                  {"mean_abs_rotation", t.mean_abs_rotation},
+                  {"inverted_faces", t.inverted_faces}});
+  j["transitions"] = tr;
+  j["time_ms"] = {{"mesh_source", source.mesh_ms},
+                  {"registration", pm.mapping.timings.registration_ms},
+                  {"map", pm.mapping.timings.map_ms},
+                  {"morph", pm.morph_ms}};
+  write_file_atomic(folder.file(prefix + "summary.json"), j.dump(2) + "\n");
+  return j;
+}
+
+void run_morph(const LoadedConfig& loaded, const ResolvedPipeline& pipeline, RunFolder& folder) {
+  const RunConfig& c = loaded.config;
+  const MorphTaskOptions& o = c.morph;
+  const std::string manifest = resolve_path(loaded, c.dataset.manifest);
+  if (manifest.empty()) throw ConfigError(loaded.file + ": dataset.manifest is not set");
+  std::vector<std::string> ids;
+  const bool pair = !o.source.empty() || !o.target.empty();
+  if (pair && !o.series.empty())
+    throw ConfigError(loaded.file + ": morph: give either source and target or series, not both");
+  if (pair) {
+    if (o.source.empty() || o.target.empty())
+      throw ConfigError(loaded.file + ": morph: source and target must both be set");
+    ids = {o.source, o.target};
+  } else {
+    if (o.series.empty())
+      throw ConfigError(loaded.file + ": morph: set source and target, or series");
+    if (o.series.size() < 2)
+      throw ConfigError(loaded.file + ": morph.series: needs at least 2 specimen ids, got " +
+                        std::to_string(o.series.size()));
+    ids = o.series;
+  }
+  io::DatasetReport report;
+  const std::vector<Specimen> specimens = io::load_dataset(manifest, c.dataset.loading, &report);
+  for (const auto& line : report.lines()) folder.log(line);
+  std::map<std::string, size_t> index;
+  for (size_t i = 0; i < specimens.size(); ++i) index.emplace(specimens[i].id, i);
+  std::vector<const Specimen*> chosen;
+  for (size_t k = 0; k < ids.size(); ++k) {
+    auto it = index.find(ids[k]);
+    if (it == index.end())
+      throw InputError(
+          manifest + ": morph: no specimen with id '" + ids[k] + "' (morph." +
+          (pair ? (k == 0 ? "source" : "target") : "series[" + std::to_string(k) + "]") + ")");
+    chosen.push_back(&specimens[it->second]);
+  }
+  MorphOptions options;
+  options.steps = o.steps;
+  options.validate();
+
+  std::vector<PreparedShape> shapes;
+  shapes.reserve(chosen.size());
+  for (const Specimen* s : chosen)
+    shapes.push_back(
+        prepare_shape(*s, c.dataset.n_samples, *pipeline.mesher, c.dataset.use_landmarks));
+  std::ostringstream series;
+  series << "pair,source,target,folder,d_fda,d_qc,outline_area_ratio,bijective,status\n";
+  std::vector<PairMorph> morphs;
+  morphs.reserve(shapes.size() - 1);
+  ProgressReporter progress("morph", static_cast<long>(shapes.size() - 1));
+  for (size_t k = 0; k + 1 < shapes.size(); ++k) {
+    const PreparedShape& a = shapes[k];
+    const PreparedShape& b = shapes[k + 1];
+    LbsSystems systems = make_lbs_systems(a, *pipeline.beltrami_solver);
+    PairMorph pm =
+        morph_pair(a, b, *pipeline.registrar, *pipeline.overlap_corrector, systems, options);
+    const std::string prefix =
+        pair ? ""
+             : "pairs/" + std::to_string(k) + "_" + a.specimen->id + "_to_" + b.specimen->id + "/";
+    write_morph_outputs(folder, prefix, a, b, pm, o.figures);
+    double ratio = 1.0;
+    for (const auto& t : pm.morph.transitions) ratio *= t.outline_area_ratio;
+    series << k << "," << io::csv_field(a.specimen->id) << "," << io::csv_field(b.specimen->id)
+           << "," << io::csv_field(prefix) << "," << num(pm.mapping.registration.distance) << ","
+           << num(pm.mapping.map.mean_abs_mu) << "," << num(ratio) << ","
+           << (pm.morph.bijective() ? "true" : "false") << "," << to_string(pm.morph.status)
+           << "\n";
+    folder.log("morph " + a.specimen->id + " -> " + b.specimen->id + ": d_FDA " +
+               num(pm.mapping.registration.distance) + ", d_QC " + num(pm.mapping.map.mean_abs_mu) +
+               ", " + std::to_string(o.steps) + " steps, " +
+               (pm.morph.bijective() ? "no flipped faces" : "FLIPPED FACES") + ", status " +
+               to_string(pm.morph.status) +
+               (pm.morph.message.empty() ? "" : " (" + pm.morph.message + ")"));
+    morphs.push_back(std::move(pm));
+    progress.advance();
+  }
+  progress.finish();
+  if (pair) return;
+  write_file_atomic(folder.file("series.csv"), series.str());
+  if (o.figures) {
+    const std::string name = ids.front() + " -> ... -> " + ids.back();
+    write_series_sequence_figure(shapes, morphs, name + ": FDA-QC morph of each step",
+                                 folder.file("figures/series_morph"));
+    write_series_growth_figure(shapes, morphs, name + ": area and orientation change of each step",
+                               folder.file("figures/series_growth"));
+  }
+}
+
+}  // namespace fdaqc

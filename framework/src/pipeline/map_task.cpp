@@ -1,0 +1,164 @@
+#include "fdaqc/pipeline/map_task.h"
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "fdaqc/config/yaml_fields.h"
+#include "fdaqc/core/atomic_file.h"
+#include "fdaqc/core/errors.h"
+#include "fdaqc/io/dataset.h"
+#include "fdaqc/mesh/openmesh_adapter.h"
+#include "fdaqc/pipeline/figures.h"
+#include "fdaqc/pipeline/map_pair.h"
+
+namespace fdaqc {
+
+namespace {
+
+double ms_since(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
+}
+
+std::string num(double x) { return config::shortest_double(x); }
+
+}  // namespace
+
+std::string resolve_specimen_reference(const LoadedConfig& loaded, const std::string& reference,
+                                       const std::string& key) {
+  if (reference.empty())
+    throw ConfigError(loaded.file + ": " + key + " is not set (a specimen id of " +
+                      "dataset.manifest, or an outline file, image or manifest.csv#id)");
+  const auto hash = reference.rfind('#');
+  if (hash != std::string::npos)
+    return resolve_path(loaded, reference.substr(0, hash)) + reference.substr(hash);
+  const std::string as_file = resolve_path(loaded, reference);
+  if (std::filesystem::is_regular_file(as_file)) return as_file;
+  // Not a file: a specimen id of the dataset manifest (the natural way to name a pair of a
+  // shipped collection, e.g. `source: Acer_Palmatum_27`).
+  if (loaded.config.dataset.manifest.empty())
+    throw ConfigError(loaded.file + ": " + key + " '" + reference +
+                      "' is neither an existing file nor an id of dataset.manifest (which is "
+                      "not set)");
+  return resolve_path(loaded, loaded.config.dataset.manifest) + "#" + reference;
+}
+
+MapTaskSummary run_map_task(const LoadedConfig& loaded, const ResolvedPipeline& pipeline,
+                            RunFolder& folder) {
+  const RunConfig& c = loaded.config;
+  const std::string source_spec = resolve_specimen_reference(loaded, c.map.source, "map.source");
+  const std::string target_spec = resolve_specimen_reference(loaded, c.map.target, "map.target");
+  const Specimen a = io::load_specimen(source_spec, c.dataset.loading);
+  const Specimen b = io::load_specimen(target_spec, c.dataset.loading);
+  folder.log("map: source " + a.id + " (" + source_spec + "), target " + b.id + " (" + target_spec +
+             ")");
+  const PreparedShape sa =
+      prepare_shape(a, c.dataset.n_samples, *pipeline.mesher, c.dataset.use_landmarks);
+  const PreparedShape sb =
+      prepare_shape(b, c.dataset.n_samples, *pipeline.mesher, c.dataset.use_landmarks);
+  auto start = std::chrono::steady_clock::now();
+  LbsSystems systems = make_lbs_systems(sa, *pipeline.beltrami_solver);
+  const double prepare_ms = ms_since(start);
+  const PairMapping m = map_pair(sa, sb, *pipeline.registrar, *pipeline.overlap_corrector, systems);
+
+  MapTaskSummary s;
+  s.source = a.id;
+  s.target = b.id;
+  s.d_fda = m.registration.distance;
+  s.d_qc = m.map.mean_abs_mu;
+  s.max_abs_mu = m.map.max_abs_mu;
+  s.flipped_faces = m.map.flipped_faces;
+  s.bijective = m.map.bijective();
+  s.iterations = m.map.iterations;
+  s.branch = m.map.branch;
+  s.status = to_string(m.map.status);
+  s.landmarks = static_cast<int>(m.map.landmark_residuals.size());
+  if (s.landmarks > 0) {
+    s.landmark_residual_max = m.map.landmark_residuals.maxCoeff();
+    s.landmark_residual_mean = m.map.landmark_residuals.mean();
+  }
+  s.n_vertices = static_cast<int>(sa.mesh.mesh.n_vertices());
+  s.n_faces = static_cast<int>(sa.mesh.mesh.n_faces());
+  s.min_angle_deg = sa.mesh.quality.min_angle_deg;
+  s.mesh_ms = sa.mesh_ms + sb.mesh_ms;
+  s.registration_ms = m.timings.registration_ms;
+  s.lbs_prepare_ms = prepare_ms;
+  s.map_ms = m.timings.map_ms;
+
+  const Eigen::VectorXd abs_mu = m.map.mu.cwiseAbs();
+  if (c.map.meshes) {
+    write_mesh_file(folder.file("source_mesh.ply"), sa.mesh.mesh, nullptr, {{"abs_mu", abs_mu}});
+    write_mesh_file(folder.file("mapped_mesh.ply"), sa.mesh.mesh, &m.map.mapped,
+                    {{"abs_mu", abs_mu}});
+    write_mesh_file(folder.file("source_mesh.obj"), sa.mesh.mesh);
+    write_mesh_file(folder.file("mapped_mesh.obj"), sa.mesh.mesh, &m.map.mapped);
+  }
+  std::ostringstream mu;
+  mu << "face,mu_re,mu_im,abs_mu\n";
+  for (Eigen::Index f = 0; f < m.map.mu.size(); ++f)
+    mu << f << "," << num(m.map.mu(f).real()) << "," << num(m.map.mu(f).imag()) << ","
+       << num(abs_mu(f)) << "\n";
+  write_file_atomic(folder.file("mu.csv"), mu.str());
+
+  // The boundary correspondence t ↦ u(t) (SPEC §3.2) with both points, 0-based sample index.
+  const Points2 matched = boundary_targets(m.registration, sb.curve);
+  const Eigen::VectorXd u = m.registration.correspondence_at_samples();
+  std::ostringstream corr;
+  corr << "i,t,u,source_x,source_y,target_x,target_y\n";
+  const int n = static_cast<int>(sa.curve.original.points.rows());
+  for (int i = 0; i < n; ++i)
+    corr << i << "," << num(static_cast<double>(i) / n) << "," << num(u(i)) << ","
+         << num(sa.curve.original.points(i, 0)) << "," << num(sa.curve.original.points(i, 1)) << ","
+         << num(matched(i, 0)) << "," << num(matched(i, 1)) << "\n";
+  write_file_atomic(folder.file("correspondence.csv"), corr.str());
+
+  std::ostringstream iterations;
+  iterations << "iteration,flipped_faces,mean_abs_mu,max_abs_mu\n";
+  for (const auto& it : m.map.log)
+    iterations << it.iteration << "," << it.flipped_faces << "," << num(it.mean_abs_mu) << ","
+               << num(it.max_abs_mu) << "\n";
+  write_file_atomic(folder.file("corrector_log.csv"), iterations.str());
+
+  if (c.map.figures) {
+    write_correspondence_figure(sa.curve, sb.curve, m.registration,
+                                a.id + " -> " + b.id + " (" + c.registrar.type + ")",
+                                folder.file("figures/correspondence"));
+    write_map_figure(sa.mesh.mesh, m.map, sb.curve.original, sa.landmarks, sb.landmarks,
+                     a.id + " -> " + b.id + " (FDA-QC map)", folder.file("figures/map"));
+  }
+
+  nlohmann::json j;
+  j["source"] = s.source;
+  j["target"] = s.target;
+  j["d_fda"] = s.d_fda;
+  j["d_qc"] = s.d_qc;
+  j["max_abs_mu"] = s.max_abs_mu;
+  j["flipped_faces"] = s.flipped_faces;
+  j["bijective"] = s.bijective;
+  j["iterations"] = s.iterations;
+  j["branch"] = s.branch;
+  j["fallback"] = m.map.status == Status::kFallback;
+  j["status"] = s.status;
+  j["landmarks"] = s.landmarks;
+  j["landmark_residual_max"] = s.landmark_residual_max;
+  j["landmark_residual_mean"] = s.landmark_residual_mean;
+  j["n_vertices"] = s.n_vertices;
+  j["n_faces"] = s.n_faces;
+  j["min_angle_deg"] = s.min_angle_deg;
+  j["time_ms"] = {{"mesh_source", sa.mesh_ms},
+                  {"mesh_target", sb.mesh_ms},
+                  {"registration", s.registration_ms},
+                  {"lbs_prepare", s.lbs_prepare_ms},
+                  {"map", s.map_ms}};
+  write_file_atomic(folder.file("summary.json"), j.dump(2) + "\n");
+  folder.log("map " + a.id + " -> " + b.id + ": d_FDA " + num(s.d_fda) + ", d_QC " + num(s.d_qc) +
+             ", flipped faces " + std::to_string(s.flipped_faces) + " (" + s.branch + "), " +
+             std::to_string(s.iterations) + " iterations, " + std::to_string(s.n_vertices) +
+             " vertices");
+  return s;
+}
+
+}  // namespace fdaqc
