@@ -10,6 +10,7 @@
 #include "fdaqc/config/yaml_fields.h"
 #include "fdaqc/core/atomic_file.h"
 #include "fdaqc/core/errors.h"
+#include "fdaqc/core/stopwatch.h"
 #include "fdaqc/io/dataset.h"
 #include "fdaqc/mesh/openmesh_adapter.h"
 #include "fdaqc/pipeline/figures.h"
@@ -35,10 +36,6 @@ LoadedConfig pair_config(const PairRequest& r) {
   sets.insert(sets.end(), r.sets.begin(), r.sets.end());
   return r.config.empty() ? parse_run_config("", "<command line>", ".", sets)
                           : load_run_config(r.config, sets);
-}
-
-double ms_since(std::chrono::steady_clock::time_point t) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
 }
 
 std::string num(double x) { return config::shortest_double(x); }

@@ -18,6 +18,7 @@
 #include "fdaqc/config/yaml_fields.h"
 #include "fdaqc/core/atomic_file.h"
 #include "fdaqc/core/errors.h"
+#include "fdaqc/core/stopwatch.h"
 #include "fdaqc/io/csv.h"
 #include "fdaqc/pipeline/analyze.h"
 #include "fdaqc/pipeline/map_task.h"
@@ -302,10 +303,6 @@ std::optional<AblationRow> read_marker(const AblationConfig& c, const std::files
   } catch (const std::exception&) {
     return std::nullopt;  // unreadable marker: redo the variant
   }
-}
-
-double ms_since(std::chrono::steady_clock::time_point t) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
 }
 
 // ---- outputs ----

@@ -4,17 +4,9 @@
 #include <cmath>
 
 #include "fdaqc/core/errors.h"
+#include "fdaqc/core/stopwatch.h"
 
 namespace fdaqc {
-
-namespace {
-
-double ms_since(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
-      .count();
-}
-
-}  // namespace
 
 PreparedShape prepare_shape(const Specimen& specimen, int n_samples, const Mesher& mesher,
                             bool use_landmarks) {

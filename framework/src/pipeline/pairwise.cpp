@@ -15,6 +15,7 @@
 
 #include "fdaqc/core/atomic_file.h"
 #include "fdaqc/core/errors.h"
+#include "fdaqc/core/stopwatch.h"
 #include "fdaqc/pipeline/progress.h"
 #include "fdaqc/pipeline/run_folder.h"
 
@@ -102,11 +103,6 @@ std::vector<PairRecord> read_journal(const std::filesystem::path& journal) {
 }
 
 namespace {
-
-double ms_since(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
-      .count();
-}
 
 // Runs `work(k)` for k in [0, count) on `threads` threads, taking indices in order.
 template <class F>
