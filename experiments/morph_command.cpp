@@ -53,6 +53,7 @@ void add_morph_command(CLI::App& app) {
     const ResolvedPipeline pipeline = resolve_pipeline(loaded, builtin_registries());
     MorphOptions options;
     options.steps = c.morph.steps;
+    options.untangle_rounds = c.morph.untangle_rounds;
     options.validate();
     const Specimen a = io::load_specimen(r.source, c.dataset.loading);
     const Specimen b = io::load_specimen(r.target, c.dataset.loading);

@@ -14,6 +14,7 @@
 #include "plugins/beltrami/lbs_cholmod.h"
 #include "plugins/beltrami/lbs_iterative.h"
 // (overlap correctors)
+#include "plugins/overlap/laplacian_smooth.h"
 #include "plugins/overlap/no_correction.h"
 #include "plugins/overlap/truncate_only.h"
 #include "plugins/overlap/truncate_smooth.h"
@@ -41,6 +42,7 @@ void register_builtin(Registries& r) {
   // Overlap correctors (SPEC §5).
   r.overlap_correctors.add<TruncateSmooth>("truncate_smooth", "paper: truncate |mu|>=1, mean-|mu| smoothing, soft fallback");
   r.overlap_correctors.add<TruncateOnly>("truncate_only", "ablation: truncation without smoothing");
+  r.overlap_correctors.add<LaplacianSmooth>("laplacian_smooth", "truncate |mu|>=1, Laplacian smoothing of mu (QCLR), soft fallback");
   r.overlap_correctors.add<NoCorrection>("none", "ablation: mu = 0 map, overlaps reported");
   // Metrics (SPEC §7).
   r.metrics.add<DFdaMetric>("d_fda", "elastic SRVF boundary distance of the registration");

@@ -20,4 +20,9 @@ morph:
 registrar: {type: shift_sparse_dp}
 mesher: {type: distmesh}
 beltrami_solver: {type: lbs_cholmod}
-overlap_corrector: {type: truncate_smooth}
+# Consecutive leaves of this vine differ a lot (a sinus opens between nodes 7 and 5), so the
+# harmonic map folds hard (d_QC near 0.5). The paper's truncate_smooth then makes a bijective
+# map whose arg mu keeps the seams of the folded one, and the growth maps show them;
+# laplacian_smooth smooths mu over the mesh instead and untangles the few faces left at a
+# sinus apex (docs/qc.md, docs/morphing.md).
+overlap_corrector: {type: laplacian_smooth}

@@ -15,6 +15,7 @@ MapResult TruncateOnly::correct(const MapConstraints& constraints, LbsSystems& s
   s.max_iterations = options_.max_iterations;
   s.soft_fallback = options_.soft_fallback;
   s.smooth = false;
+  s.untangle_rounds = options_.untangle_rounds;
   s.name = "truncate_only";
   return correct_overlaps(constraints, systems, s);
 }

@@ -15,6 +15,7 @@ MapResult TruncateSmooth::correct(const MapConstraints& constraints, LbsSystems&
   s.max_iterations = options_.max_iterations;
   s.soft_fallback = options_.soft_fallback;
   s.smooth = true;
+  s.untangle_rounds = options_.untangle_rounds;
   s.name = "truncate_smooth";
   return correct_overlaps(constraints, systems, s);
 }

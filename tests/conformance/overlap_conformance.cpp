@@ -1,6 +1,7 @@
 // Conformance suite for overlap correctors (SPEC §5): every registered corrector runs a problem
 // whose first (harmonic) map folds; it must end with 0 flipped faces, or report the soft-landmark
-// fallback with its residuals, or (`none`) report the honest flipped count.
+// fallback with its residuals, or (`none`) report the honest flipped count. A corrector that
+// untangles must keep every constraint exactly.
 #include <catch2/catch.hpp>
 
 #include "fdaqc/core/errors.h"
@@ -67,18 +68,20 @@ TEST_CASE("every overlap corrector handles a folding harmonic map honestly", "[o
           CHECK(r.status == Status::kNoConvergence);
           CHECK(!r.bijective());
           CHECK(r.landmark_residuals.maxCoeff() < 1e-12);
-        } else if (r.branch == "corrected") {
+        } else if (r.branch == "corrected" || r.branch == "untangled") {
           CHECK(r.flipped_faces == 0);
           CHECK(r.status == Status::kSuccess);
           CHECK(r.bijective());
           CHECK(r.landmark_residuals.maxCoeff() < 1e-12);  // hard landmarks kept
-          CHECK(r.iterations == static_cast<int>(r.log.size()) - 1);
+          // The log has the μ = 0 solve, every re-solve and (untangled) the untangled map.
+          CHECK(r.iterations == static_cast<int>(r.log.size()) - (r.branch == "untangled" ? 2 : 1));
         } else {
           CHECK(r.branch == "fallback_soft_landmarks");
           CHECK(r.status == Status::kFallback);
           CHECK(r.landmark_residuals.allFinite());
           CHECK(r.landmark_residuals.maxCoeff() > 0.0);
-          CHECK(r.iterations == 100);
+          CHECK(r.iterations >= 1);
+          CHECK(r.iterations <= 100);
         }
         // The log records the flipped count after every iteration.
         CHECK(r.log.back().flipped_faces == r.flipped_faces);

@@ -10,6 +10,7 @@
 #include "fdaqc/core/errors.h"
 #include "fdaqc/mesh/geometry.h"
 #include "fdaqc/qc/beltrami.h"
+#include "fdaqc/qc/overlap_correction.h"
 
 namespace fdaqc {
 
@@ -19,6 +20,8 @@ void MorphOptions::validate() const {
     throw InputError("morph: truncate_to must lie in (0, 1), got " + std::to_string(truncate_to));
   if (!(boundary.closure_tolerance > 0.0) || boundary.closure_max_iterations < 1)
     throw InputError("morph: closure_tolerance must be > 0 and closure_max_iterations >= 1");
+  if (untangle_rounds < 0)
+    throw InputError("morph: untangle_rounds must be >= 0, got " + std::to_string(untangle_rounds));
 }
 
 bool MorphResult::bijective() const {
@@ -141,6 +144,20 @@ MorphResult morph_frames(const TriMesh& mesh, const BeltramiField& mu, const Bou
     }
     beltrami_coefficient(gradients, mesh.faces, frame.vertices, frame.mu);
     frame.flipped_faces = beltrami_stats(frame.mu).flipped;
+    if (frame.flipped_faces > 0 && k > 0 && k < k_steps && options.untangle_rounds > 0) {
+      Points2 candidate = frame.vertices;
+      if (untangle_flipped_faces(mesh, mesh.boundary_loop, options.untangle_rounds, candidate) ==
+          0) {
+        BeltramiField mu_candidate;
+        beltrami_coefficient(gradients, mesh.faces, candidate, mu_candidate);
+        if (beltrami_stats(mu_candidate).flipped == 0) {
+          frame.untangled_faces = frame.flipped_faces;
+          frame.flipped_faces = 0;
+          frame.vertices = std::move(candidate);
+          frame.mu = std::move(mu_candidate);
+        }
+      }
+    }
     frame.boundary_in_order = is_simple_ccw_polygon(frame.boundary);
     frame.area = signed_face_areas(frame.vertices, mesh.faces).sum();
     out.frames.push_back(std::move(frame));

@@ -244,7 +244,8 @@ nlohmann::json write_morph_outputs(RunFolder& folder, const std::string& prefix,
   }
 
   std::ostringstream frames;
-  frames << "frame,tau,area,outline_area,perimeter,flipped_faces,mean_abs_mu,max_abs_mu,"
+  frames << "frame,tau,area,outline_area,perimeter,flipped_faces,untangled_faces,mean_abs_mu,"
+            "max_abs_mu,"
             "boundary_in_order,closure_iterations,closure_residual\n";
   for (size_t k = 0; k < m.frames.size(); ++k) {
     const MorphFrame& f = m.frames[k];
@@ -252,9 +253,10 @@ nlohmann::json write_morph_outputs(RunFolder& folder, const std::string& prefix,
     outline.points = f.boundary;
     const BeltramiStats s = beltrami_stats(f.mu);
     frames << k << "," << num(f.tau) << "," << num(f.area) << "," << num(signed_area(outline))
-           << "," << num(perimeter(outline)) << "," << f.flipped_faces << "," << num(s.mean_abs)
-           << "," << num(s.max_abs) << "," << (f.boundary_in_order ? "true" : "false") << ","
-           << f.closure_iterations << "," << num(f.closure_residual) << "\n";
+           << "," << num(perimeter(outline)) << "," << f.flipped_faces << "," << f.untangled_faces
+           << "," << num(s.mean_abs) << "," << num(s.max_abs) << ","
+           << (f.boundary_in_order ? "true" : "false") << "," << f.closure_iterations << ","
+           << num(f.closure_residual) << "\n";
   }
   write_file_atomic(folder.file(prefix + "frames.csv"), frames.str());
 
@@ -324,6 +326,7 @@ nlohmann::json write_morph_outputs(RunFolder& folder, const std::string& prefix,
     fr.push_back({{"tau", f.tau},
                   {"area", f.area},
                   {"flipped_faces", f.flipped_faces},
+                  {"untangled_faces", f.untangled_faces},
                   {"boundary_in_order", f.boundary_in_order},
                   {"closure_iterations", f.closure_iterations}});
   j["frames"] = fr;
@@ -381,6 +384,7 @@ void run_morph(const LoadedConfig& loaded, const ResolvedPipeline& pipeline, Run
   }
   MorphOptions options;
   options.steps = o.steps;
+  options.untangle_rounds = o.untangle_rounds;
   options.validate();
 
   std::vector<PreparedShape> shapes;

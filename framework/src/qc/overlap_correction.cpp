@@ -1,9 +1,14 @@
 #include "fdaqc/qc/overlap_correction.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
+#include <Eigen/LU>
+
 #include "fdaqc/core/errors.h"
+#include "fdaqc/mesh/geometry.h"
 #include "fdaqc/qc/beltrami.h"
 
 namespace fdaqc {
@@ -28,6 +33,187 @@ void truncate_beltrami(const BeltramiField& mu, double delta, bool smooth, Beltr
     const double a = std::abs(out[t]);
     if (a > 0.0) out[t] *= mean / a;
   }
+}
+
+void smooth_beltrami_laplacian(const TriMesh& mesh, const BeltramiField& mu, int passes,
+                               BeltramiField& out) {
+  const Eigen::Index nf = mesh.n_faces();
+  if (mu.size() != nf)
+    throw InputError("smooth_beltrami_laplacian: " + std::to_string(mu.size()) +
+                     " coefficients for " + std::to_string(nf) + " faces");
+  if (passes < 0)
+    throw InputError("smooth_beltrami_laplacian: passes must be >= 0, got " +
+                     std::to_string(passes));
+  if (!mu.allFinite()) throw InputError("smooth_beltrami_laplacian: a coefficient is not finite");
+  out = mu;
+  if (passes == 0 || nf == 0) return;
+  const Eigen::VectorXd area = signed_face_areas(mesh.vertices, mesh.faces).cwiseAbs();
+  Eigen::VectorXd vertex_weight = Eigen::VectorXd::Zero(mesh.n_vertices());
+  for (Eigen::Index t = 0; t < nf; ++t)
+    for (int k = 0; k < 3; ++k) vertex_weight[mesh.faces(t, k)] += area[t];
+  BeltramiField at_vertex(mesh.n_vertices());
+  for (int pass = 0; pass < passes; ++pass) {
+    at_vertex.setZero();
+    for (Eigen::Index t = 0; t < nf; ++t)
+      for (int k = 0; k < 3; ++k) at_vertex[mesh.faces(t, k)] += area[t] * out[t];
+    for (Eigen::Index v = 0; v < at_vertex.size(); ++v)
+      if (vertex_weight[v] > 0.0) at_vertex[v] /= vertex_weight[v];
+    for (Eigen::Index t = 0; t < nf; ++t)
+      out[t] = (at_vertex[mesh.faces(t, 0)] + at_vertex[mesh.faces(t, 1)] +
+                at_vertex[mesh.faces(t, 2)]) /
+               3.0;
+  }
+}
+
+namespace {
+
+double image_area(const Points2& p, int a, int b, int c) {
+  return 0.5 *
+         ((p(b, 0) - p(a, 0)) * (p(c, 1) - p(a, 1)) - (p(c, 0) - p(a, 0)) * (p(b, 1) - p(a, 1)));
+}
+
+// One face of a free vertex's star, seen from that vertex: the image positions of the other
+// two corners (b, c, in the face's CCW order after the vertex) and the inverse of the source
+// edge matrix S = [B − P, C − P], so that the face's Jacobian is J = [b − p, c − p] · S⁻¹.
+struct StarFace {
+  Vec2 b, c;
+  Eigen::Matrix2d s_inv;
+  double weight = 0.0;  // source area
+};
+
+// Untangling energy of one face (Escobar et al., simultaneous untangling and smoothing):
+// |J|²_F / (2 h(σ)) with σ = det J and h(σ) = (σ + sqrt(σ² + 4δ²)) / 2, which stays finite for
+// inverted faces (σ ≤ 0) when δ > 0 and grows without bound as σ → 0⁺ when δ = 0, so its
+// minimisers are untangled and their faces shaped like the source faces.
+double face_energy(const StarFace& f, const Vec2& p, double delta) {
+  Eigen::Matrix2d e;
+  e.col(0) = f.b - p;
+  e.col(1) = f.c - p;
+  const Eigen::Matrix2d j = e * f.s_inv;
+  const double sigma = j.determinant();
+  const double h = 0.5 * (sigma + std::sqrt(sigma * sigma + 4.0 * delta * delta));
+  if (!(h > 0.0)) return std::numeric_limits<double>::infinity();
+  return f.weight * j.squaredNorm() / (2.0 * h);
+}
+
+double star_energy(const std::vector<StarFace>& star, const Vec2& p, double delta) {
+  double sum = 0.0;
+  for (const StarFace& f : star) sum += face_energy(f, p, delta);
+  return sum;
+}
+
+}  // namespace
+
+int untangle_flipped_faces(const TriMesh& mesh, const std::vector<int>& fixed, int rounds,
+                           Points2& mapped) {
+  const Eigen::Index nv = mesh.n_vertices();
+  const Eigen::Index nf = mesh.n_faces();
+  if (mapped.rows() != nv || mapped.cols() != 2)
+    throw InputError("untangle_flipped_faces: " + std::to_string(mapped.rows()) +
+                     " mapped vertices for a mesh of " + std::to_string(nv));
+  const auto& F = mesh.faces;
+  std::vector<std::vector<int>> star(static_cast<size_t>(nv));  // faces around each vertex
+  for (Eigen::Index t = 0; t < nf; ++t)
+    for (int k = 0; k < 3; ++k) star[static_cast<size_t>(F(t, k))].push_back(static_cast<int>(t));
+  std::vector<char> is_fixed(static_cast<size_t>(nv), 0);
+  for (int v : fixed)
+    if (v >= 0 && v < nv) is_fixed[static_cast<size_t>(v)] = 1;
+  const Eigen::VectorXd source_area = signed_face_areas(mesh.vertices, F);
+
+  auto is_bad = [&](Eigen::Index t) {
+    return !(image_area(mapped, F(t, 0), F(t, 1), F(t, 2)) > 0.0);
+  };
+  auto count_bad = [&] {
+    int n = 0;
+    for (Eigen::Index t = 0; t < nf; ++t) n += is_bad(t) ? 1 : 0;
+    return n;
+  };
+  // σ = det J of a face: image area over source area.
+  auto sigma = [&](Eigen::Index t) {
+    return image_area(mapped, F(t, 0), F(t, 1), F(t, 2)) / source_area[t];
+  };
+
+  int bad = count_bad();
+  int grow = 1;
+  for (int round = 0; round < rounds && bad > 0; ++round) {
+    // Free vertices of the bad faces and `grow` rings around them.
+    std::vector<char> active(static_cast<size_t>(nv), 0);
+    for (Eigen::Index t = 0; t < nf; ++t)
+      if (is_bad(t))
+        for (int k = 0; k < 3; ++k) active[static_cast<size_t>(F(t, k))] = 1;
+    for (int g = 0; g < grow; ++g) {
+      std::vector<char> next = active;
+      for (Eigen::Index v = 0; v < nv; ++v)
+        if (active[static_cast<size_t>(v)])
+          for (int t : star[static_cast<size_t>(v)])
+            for (int k = 0; k < 3; ++k) next[static_cast<size_t>(F(t, k))] = 1;
+      active.swap(next);
+    }
+    // δ from the worst face of the region (Escobar et al.): δ² = ε(ε − σ_min) while faces are
+    // inverted or nearly so, 0 once every σ ≥ ε.
+    const double eps = 1e-3;
+    double sigma_min = std::numeric_limits<double>::infinity();
+    for (Eigen::Index v = 0; v < nv; ++v)
+      if (active[static_cast<size_t>(v)])
+        for (int t : star[static_cast<size_t>(v)]) sigma_min = std::min(sigma_min, sigma(t));
+    const double delta = sigma_min < eps ? std::sqrt(eps * (eps - sigma_min)) : 0.0;
+
+    for (Eigen::Index v = 0; v < nv; ++v) {
+      if (!active[static_cast<size_t>(v)] || is_fixed[static_cast<size_t>(v)]) continue;
+      std::vector<StarFace> faces;
+      double scale = 0.0;
+      for (int t : star[static_cast<size_t>(v)]) {
+        int k = 0;
+        while (F(t, k) != v) ++k;
+        const int ib = F(t, (k + 1) % 3), ic = F(t, (k + 2) % 3);
+        StarFace f;
+        f.b = mapped.row(ib).transpose();
+        f.c = mapped.row(ic).transpose();
+        Eigen::Matrix2d s;
+        s.col(0) = (mesh.vertices.row(ib) - mesh.vertices.row(v)).transpose();
+        s.col(1) = (mesh.vertices.row(ic) - mesh.vertices.row(v)).transpose();
+        f.s_inv = s.inverse();
+        f.weight = std::abs(source_area[t]);
+        scale = std::max({scale, (f.b - mapped.row(v).transpose()).norm(),
+                          (f.c - mapped.row(v).transpose()).norm()});
+        faces.push_back(f);
+      }
+      if (faces.empty() || !(scale > 0.0)) continue;
+      // Gradient descent with backtracking on the vertex's star energy (central differences;
+      // the star has a handful of faces, so this is cheap and needs no derivation to trust).
+      Vec2 p = mapped.row(v).transpose();
+      double energy = star_energy(faces, p, delta);
+      const double h = 1e-7 * scale;
+      for (int it = 0; it < 20; ++it) {
+        Vec2 g;
+        for (int d = 0; d < 2; ++d) {
+          Vec2 dp = Vec2::Zero();
+          dp[d] = h;
+          g[d] = (star_energy(faces, p + dp, delta) - star_energy(faces, p - dp, delta)) / (2 * h);
+        }
+        const double gn = g.norm();
+        if (!(gn > 0.0) || !std::isfinite(gn)) break;
+        double step = 0.5 * scale / gn;
+        bool moved = false;
+        for (int ls = 0; ls < 30; ++ls, step *= 0.5) {
+          const Vec2 q = p - step * g;
+          const double e = star_energy(faces, q, delta);
+          if (e < energy - 1e-4 * step * gn * gn) {
+            p = q;
+            energy = e;
+            moved = true;
+            break;
+          }
+        }
+        if (!moved) break;
+      }
+      mapped.row(v) = p.transpose();
+    }
+    const int now = count_bad();
+    if (now >= bad) ++grow;  // no progress: widen the region
+    bad = now;
+  }
+  return bad;
 }
 
 Points2 stacked_targets(const MapConstraints& c) {
@@ -78,6 +264,17 @@ CorrectionIteration log_entry(int iteration, const MapResult& r) {
   return e;
 }
 
+// The next coefficient to solve with: truncation, then the settings' smoothing.
+void next_beltrami(const TriMesh& mesh, const BeltramiField& mu, const CorrectionSettings& s,
+                   BeltramiField& scratch, BeltramiField& out) {
+  if (s.laplacian_passes > 0) {
+    truncate_beltrami(mu, s.delta, false, scratch);
+    smooth_beltrami_laplacian(mesh, scratch, s.laplacian_passes, out);
+  } else {
+    truncate_beltrami(mu, s.delta, s.smooth, out);
+  }
+}
+
 }  // namespace
 
 MapResult correct_overlaps(const MapConstraints& c, LbsSystems& systems,
@@ -94,6 +291,7 @@ MapResult correct_overlaps(const MapConstraints& c, LbsSystems& systems,
   const Eigen::Index nf = systems.mesh().n_faces();
 
   BeltramiField mu_solve = BeltramiField::Zero(nf);
+  BeltramiField scratch;
   if (hard.solve(mu_solve, values, r.mapped) != Status::kSuccess) converged = false;
   summarize_map(c, systems, r);
   r.log.push_back(log_entry(0, r));
@@ -103,19 +301,45 @@ MapResult correct_overlaps(const MapConstraints& c, LbsSystems& systems,
   } else if (settings.max_iterations <= 0 && !settings.soft_fallback) {
     r.branch = "none";
   } else {
+    int fewest = r.flipped_faces;
+    int since_fewer = 0;
     for (int it = 1; it <= settings.max_iterations && r.flipped_faces > 0; ++it) {
-      truncate_beltrami(r.mu, settings.delta, settings.smooth, mu_solve);
+      next_beltrami(systems.mesh(), r.mu, settings, scratch, mu_solve);
       if (hard.solve(mu_solve, values, r.mapped) != Status::kSuccess) converged = false;
       summarize_map(c, systems, r);
       r.iterations = it;
       r.log.push_back(log_entry(it, r));
+      if (r.flipped_faces < fewest) {
+        fewest = r.flipped_faces;
+        since_fewer = 0;
+      } else if (settings.stall_iterations > 0 && ++since_fewer >= settings.stall_iterations) {
+        break;  // stalled: leave the rest to untangling or the fallback
+      }
     }
-    if (r.flipped_faces == 0) {
+    bool untangled = false;
+    if (r.flipped_faces > 0 && settings.untangle_rounds > 0) {
+      std::vector<int> fixed = c.boundary_vertices;
+      fixed.insert(fixed.end(), c.landmark_vertices.begin(), c.landmark_vertices.end());
+      Points2 candidate = r.mapped;
+      if (untangle_flipped_faces(systems.mesh(), fixed, settings.untangle_rounds, candidate) == 0) {
+        MapResult u = r;
+        u.mapped = candidate;
+        summarize_map(c, systems, u);
+        if (u.flipped_faces == 0) {
+          r = std::move(u);
+          r.log.push_back(log_entry(r.iterations + 1, r));
+          untangled = true;
+        }
+      }
+    }
+    if (untangled) {
+      r.branch = "untangled";
+    } else if (r.flipped_faces == 0) {
       r.branch = "corrected";
     } else if (settings.soft_fallback && !c.landmark_vertices.empty()) {
       // Paper §3.1: relax to soft landmarks with the latest truncated μ of the last
       // landmark-matching map.
-      truncate_beltrami(r.mu, settings.delta, settings.smooth, mu_solve);
+      next_beltrami(systems.mesh(), r.mu, settings, scratch, mu_solve);
       if (systems.boundary_only().solve(mu_solve, c.boundary_targets, r.mapped) != Status::kSuccess)
         converged = false;
       summarize_map(c, systems, r);

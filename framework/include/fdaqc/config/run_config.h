@@ -44,9 +44,9 @@ struct InspectOptions {
 
 /// Options of the `analyze` task (paper §3.3, SPEC §7).
 struct AnalysisOptions {
-  int beta_steps = 100;       ///< β = k / beta_steps, k = 0..beta_steps
-  int permutations = 999;     ///< PERMANOVA label permutations (0 = no test)
-  bool figures = true;        ///< β-sweep and MDS figures
+  int beta_steps = 100;    ///< β = k / beta_steps, k = 0..beta_steps
+  int permutations = 999;  ///< PERMANOVA label permutations (0 = no test)
+  bool figures = true;     ///< β-sweep and MDS figures
   template <class V>
   void visit(V& v) {
     v.field("beta_steps", beta_steps, "β grid: k / beta_steps for k = 0..beta_steps",
@@ -83,6 +83,7 @@ struct MorphTaskOptions {
   std::string target;               ///< id of the target specimen
   std::vector<std::string> series;  ///< ≥ 2 ids morphed consecutively (instead of source/target)
   int steps = 5;                    ///< K: frames at τ = k/K, k = 0..K
+  int untangle_rounds = 50;         ///< MorphOptions::untangle_rounds (0 = off)
   bool figures = true;              ///< morph sequence and growth-map figures
   template <class V>
   void visit(V& v) {
@@ -91,6 +92,9 @@ struct MorphTaskOptions {
     v.field("series", series, "specimen ids morphed consecutively (instead of source/target)");
     v.field("steps", steps, "number of morph steps K (frames at tau = k/K)",
             config::Range{1, 1000});
+    v.field("untangle_rounds", untangle_rounds,
+            "untangling sweeps for an intermediate frame that folds (0 = off, report only)",
+            config::Range{0, 100000});
     v.field("figures", figures, "write the morph sequence and growth-map figures");
   }
 };

@@ -26,7 +26,7 @@ struct MapResult {
   Eigen::VectorXd landmark_residuals;  ///< #L |f(p_k) - target_k| in target units
   int iterations = 0;             ///< corrector iterations after the first solve
   std::vector<CorrectionIteration> log;
-  std::string branch;  ///< "no_overlap", "corrected", "fallback_soft_landmarks", "cap", "none"
+  std::string branch;  ///< "no_overlap", "corrected", "untangled", "fallback_soft_landmarks", "cap", "none"
   bool boundary_in_order = true;  ///< the boundary loop's image keeps its cyclic order
   Status status = Status::kSuccess;
   std::string message;

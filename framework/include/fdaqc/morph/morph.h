@@ -34,19 +34,26 @@ struct MorphOptions {
   /// faces are truncated to `truncate_to`·μ/|μ| (0 if non-finite), as the overlap corrector
   /// truncates (SPEC §5), and the morph reports status fallback: f_1 then differs from f.
   double truncate_to = 0.9;
+  /// An intermediate frame f_τ (0 < τ < 1) solved with τμ can still fold a few faces where γ_τ
+  /// turns sharply (a sinus apex growing in). Such frames get up to this many sweeps of
+  /// untangle_flipped_faces (qc/overlap_correction.h) with the boundary fixed; their μ is then
+  /// measured, not τμ exactly. 0 = off: the flipped faces are only reported.
+  int untangle_rounds = 50;
   BoundaryPathOptions boundary;
 
-  /// Throws InputError naming the field: steps < 1, truncate_to outside (0, 1).
+  /// Throws InputError naming the field: steps < 1, truncate_to outside (0, 1),
+  /// untangle_rounds < 0.
   void validate() const;
 };
 
 /// One frame f_τ of the morph.
 struct MorphFrame {
   double tau = 0.0;
-  Points2 boundary;               ///< #B by 2: γ_τ (the Dirichlet values, source sample order)
-  Points2 vertices;               ///< #V by 2: f_τ of every source mesh vertex
-  BeltramiField mu;               ///< #F: Beltrami coefficient of f_τ (≈ τμ)
-  int flipped_faces = 0;          ///< faces of f_τ with |μ| ≥ 1 (inverted or degenerate)
+  Points2 boundary;         ///< #B by 2: γ_τ (the Dirichlet values, source sample order)
+  Points2 vertices;         ///< #V by 2: f_τ of every source mesh vertex
+  BeltramiField mu;         ///< #F: Beltrami coefficient of f_τ (≈ τμ)
+  int flipped_faces = 0;    ///< faces of f_τ with |μ| ≥ 1 (inverted or degenerate)
+  int untangled_faces = 0;  ///< faces the τμ solve flipped that untangling repaired (0 usually)
   bool boundary_in_order = true;  ///< γ_τ is a simple CCW polygon
   double area = 0.0;  ///< Σ signed face areas of f_τ (= shoelace area of γ_τ if no flips)
   int closure_iterations = 0;
