@@ -419,18 +419,18 @@ void write_figure(const AblationConfig& c, const std::vector<AblationRow>& rows,
                                     .fill = viz::category_color(static_cast<int>(v)),
                                     .edge = viz::colors::dark_grey,
                                     .edge_width = 0.5};
-    time_panel.add_legend_entry(entry);
+    quality_panel.add_legend_entry(entry);  // outside the bars, right of the figure
   }
   time_panel.set_axes(true).set_grid(true).set_x_label("time per variant (s)");
   time_panel.set_x_range(0.0, 1.16 * max_time).set_y_range(-0.7, n - 0.3);
-  time_panel.set_y_ticks(ticks, labels).set_legend(viz::LegendPosition::BottomRight);
+  time_panel.set_y_ticks(ticks, labels).set_legend(viz::LegendPosition::None);
   time_panel.set_title("time (colour: " + axis_header(c.axes.front().key) + ")");
   quality_panel.set_axes(true).set_grid(true).set_x_label(c.plot_metric);
   const double span = max_quality - min_quality;
   quality_panel.set_x_range(min_quality - (min_quality < 0 ? 0.05 * span : 0.0),
                             max_quality + 0.2 * span);
   quality_panel.set_y_range(-0.7, n - 0.3).set_y_ticks(ticks, blanks);
-  quality_panel.set_title(c.plot_metric).set_legend(viz::LegendPosition::None);
+  quality_panel.set_title(c.plot_metric).set_legend(viz::LegendPosition::OutsideRight);
   fig.save_png_and_svg(stem);
 }
 
