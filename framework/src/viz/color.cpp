@@ -44,9 +44,11 @@ constexpr std::array<RGBA, 11> kBlueWhiteRed = {h(0x053061), h(0x2166AC), h(0x43
                                                 h(0xD1E5F0), h(0xF7F7F7), h(0xFDDBC7), h(0xF4A582),
                                                 h(0xD6604D), h(0xB2182B), h(0x67001F)};
 
-constexpr std::array<RGBA, 10> kTableau10 = {h(0x4E79A7), h(0xF28E2B), h(0xE15759), h(0x76B7B2),
-                                             h(0x59A14F), h(0xEDC948), h(0xB07AA1), h(0xFF9DA7),
-                                             h(0x9C755F), h(0xBAB0AC)};
+// Tableau 10, then ten Tableau 20 colours that are not near one of the first ten.
+constexpr std::array<RGBA, 20> kCategorical = {
+    h(0x4E79A7), h(0xF28E2B), h(0xE15759), h(0x76B7B2), h(0x59A14F), h(0xEDC948), h(0xB07AA1),
+    h(0xFF9DA7), h(0x9C755F), h(0xBAB0AC), h(0xA0CBE8), h(0xFFBE7D), h(0x8CD17D), h(0xB6992D),
+    h(0x499894), h(0x86BCB6), h(0xD37295), h(0xD4A6C8), h(0x79706E), h(0xD7B5A6)};
 
 RGBA lerp(const RGBA& a, const RGBA& b, double u) {
   return {a.r + u * (b.r - a.r), a.g + u * (b.g - a.g), a.b + u * (b.b - a.b), 1.0};
@@ -58,7 +60,7 @@ double linearise(double c) { return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.0
 
 RGBA category_color(int i) {
   if (i < 0) return colors::grey;
-  return kTableau10[static_cast<std::size_t>(i) % kTableau10.size()];
+  return kCategorical[static_cast<std::size_t>(i) % kCategorical.size()];
 }
 
 double relative_luminance(const RGBA& c) {

@@ -481,13 +481,12 @@ void scatter_by_category(Panel& panel, const Points2& xy, const std::vector<int>
       if (rows.empty()) continue;
       Points2 p(rows.size(), 2);
       for (std::size_t k = 0; k < rows.size(); ++k) p.row(k) = xy.row(rows[k]);
-      panel.points(p, {category_marker(s), marker_size, category_color(c), colors::white, 0.8});
+      panel.points(p, category_marker_style(s, category_color(c), marker_size));
     }
   panel.add_legend_entry({shape_title, std::nullopt, std::nullopt, true});
   for (int s = 0; s < n_shape; ++s)
-    panel.add_legend_entry(
-        {name(shape_names, s), std::nullopt,
-         MarkerStyle{category_marker(s), marker_size, colors::grey, colors::white, 0.8}, false});
+    panel.add_legend_entry({name(shape_names, s), std::nullopt,
+                            category_marker_style(s, colors::grey, marker_size), false});
   panel.add_legend_entry({color_title, std::nullopt, std::nullopt, true});
   for (int c = 0; c < n_color; ++c)
     panel.add_legend_entry(
@@ -496,10 +495,21 @@ void scatter_by_category(Panel& panel, const Points2& xy, const std::vector<int>
   panel.set_legend(LegendPosition::OutsideRight);
 }
 
+MarkerStyle category_marker_style(int i, const RGBA& color, double size) {
+  // The first cycle of shapes is filled with a white rim; the second is hollow (a ring in the
+  // colour), so 14 categories stay distinct; the line shapes (plus, cross) have no hollow form
+  // and repeat.
+  const int n = kCategoryMarkers;
+  const bool hollow = ((i % (2 * n)) + 2 * n) % (2 * n) >= n;
+  if (hollow) return MarkerStyle{category_marker(i), size, colors::transparent, color, 1.8};
+  return MarkerStyle{category_marker(i), size, color, colors::white, 0.8};
+}
+
 Marker category_marker(int i) {
   static constexpr Marker kOrder[] = {Marker::Circle,  Marker::Square,       Marker::TriangleUp,
                                       Marker::Diamond, Marker::TriangleDown, Marker::Plus,
                                       Marker::Cross};
+  static_assert(std::size(kOrder) == kCategoryMarkers);
   const int n = static_cast<int>(std::size(kOrder));
   return kOrder[((i % n) + n) % n];
 }

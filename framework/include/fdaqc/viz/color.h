@@ -36,8 +36,10 @@ inline constexpr RGBA orange = RGBA::hex(0xF28E2B);
 inline constexpr RGBA green = RGBA::hex(0x59A14F);
 }  // namespace colors
 
-/// The i-th colour of the categorical palette (Tableau 10: distinguishable, print-safe, the
-/// matplotlib default family). Cycles for i >= 10; negative i gives grey (e.g. "unassigned").
+/// The i-th colour of the categorical palette: Tableau 10 (distinguishable, print-safe, the
+/// matplotlib default family) for i < 10, then ten further colours of the Tableau 20 family, so
+/// that up to 20 clusters get distinct colours. Cycles for i >= 20; negative i gives grey (e.g.
+/// "unassigned").
 RGBA category_color(int i);
 
 /// Relative luminance (WCAG 2, linearised sRGB), in [0, 1]. Used to pick readable text colours.

@@ -34,6 +34,8 @@ enum class Marker { Circle, Square, Diamond, TriangleUp, TriangleDown, Cross, Pl
 
 /// The i-th marker shape (cycles over the filled shapes first), to code a category by shape.
 Marker category_marker(int i);
+/// Number of distinct shapes category_marker cycles through.
+inline constexpr int kCategoryMarkers = 7;
 
 /// How lines are stroked.
 struct LineStyle {
@@ -50,6 +52,10 @@ struct MarkerStyle {
   RGBA edge = colors::white;  ///< a white rim keeps overlapping markers and dark images apart
   double edge_width = 1.0;    ///< px; 0 = no rim
 };
+
+/// The style of category i drawn in `color`: category_marker(i) filled with a white rim for
+/// i mod 14 < 7, hollow (a ring in `color`) for the next 7, so that up to 14 categories differ.
+MarkerStyle category_marker_style(int i, const RGBA& color, double size);
 
 /// How text labels are drawn.
 struct LabelStyle {
