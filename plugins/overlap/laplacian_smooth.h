@@ -21,7 +21,7 @@ class LaplacianSmooth final : public OverlapCorrector {
     // Boundary-only (soft-landmark) solve if overlaps remain at the cap.
     bool soft_fallback = true;
     // Stop the re-solves early when the flipped count has not fallen for this many (0 = never).
-    int stall_iterations = 20;
+    int stall_iterations = 5;
     // Local untangling sweeps if overlaps remain (untangle_flipped_faces; 0 = off).
     int untangle_rounds = 50;
     template <class V>

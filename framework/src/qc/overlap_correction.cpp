@@ -75,30 +75,44 @@ double image_area(const Points2& p, int a, int b, int c) {
 // One face of a free vertex's star, seen from that vertex: the image positions of the other
 // two corners (b, c, in the face's CCW order after the vertex) and the inverse of the source
 // edge matrix S = [B − P, C − P], so that the face's Jacobian is J = [b − p, c − p] · S⁻¹.
+// w = S⁻ᵀ·(1, 1) is what moving the vertex does to J: dJ = −dp · wᵀ.
 struct StarFace {
   Vec2 b, c;
   Eigen::Matrix2d s_inv;
+  Vec2 w;
   double weight = 0.0;  // source area
 };
 
 // Untangling energy of one face (Escobar et al., simultaneous untangling and smoothing):
 // |J|²_F / (2 h(σ)) with σ = det J and h(σ) = (σ + sqrt(σ² + 4δ²)) / 2, which stays finite for
 // inverted faces (σ ≤ 0) when δ > 0 and grows without bound as σ → 0⁺ when δ = 0, so its
-// minimisers are untangled and their faces shaped like the source faces.
-double face_energy(const StarFace& f, const Vec2& p, double delta) {
+// minimisers are untangled and their faces shaped like the source faces. Adds the gradient in
+// the vertex position to `grad` if given:
+//   ∇ = A·(−J w / h + |J|² h'(σ) adj(J)ᵀ w / (2h²)),  h' = (1 + σ/√(σ² + 4δ²)) / 2.
+double face_energy(const StarFace& f, const Vec2& p, double delta, Vec2* grad) {
   Eigen::Matrix2d e;
   e.col(0) = f.b - p;
   e.col(1) = f.c - p;
   const Eigen::Matrix2d j = e * f.s_inv;
   const double sigma = j.determinant();
-  const double h = 0.5 * (sigma + std::sqrt(sigma * sigma + 4.0 * delta * delta));
+  const double root = std::sqrt(sigma * sigma + 4.0 * delta * delta);
+  const double h = 0.5 * (sigma + root);
   if (!(h > 0.0)) return std::numeric_limits<double>::infinity();
-  return f.weight * j.squaredNorm() / (2.0 * h);
+  const double norm2 = j.squaredNorm();
+  if (grad) {
+    const double dh = root > 0.0 ? 0.5 * (1.0 + sigma / root) : 1.0;
+    Eigen::Matrix2d adj;
+    adj << j(1, 1), -j(0, 1), -j(1, 0), j(0, 0);
+    *grad += f.weight * (-(j * f.w) / h + norm2 * dh * (adj.transpose() * f.w) / (2.0 * h * h));
+  }
+  return f.weight * norm2 / (2.0 * h);
 }
 
-double star_energy(const std::vector<StarFace>& star, const Vec2& p, double delta) {
+double star_energy(const std::vector<StarFace>& star, const Vec2& p, double delta,
+                   Vec2* grad = nullptr) {
+  if (grad) grad->setZero();
   double sum = 0.0;
-  for (const StarFace& f : star) sum += face_energy(f, p, delta);
+  for (const StarFace& f : star) sum += face_energy(f, p, delta, grad);
   return sum;
 }
 
@@ -112,6 +126,14 @@ int untangle_flipped_faces(const TriMesh& mesh, const std::vector<int>& fixed, i
     throw InputError("untangle_flipped_faces: " + std::to_string(mapped.rows()) +
                      " mapped vertices for a mesh of " + std::to_string(nv));
   const auto& F = mesh.faces;
+  auto is_bad = [&](Eigen::Index t) {
+    return !(image_area(mapped, F(t, 0), F(t, 1), F(t, 2)) > 0.0);
+  };
+  std::vector<int> bad_faces;
+  for (Eigen::Index t = 0; t < nf; ++t)
+    if (is_bad(t)) bad_faces.push_back(static_cast<int>(t));
+  if (bad_faces.empty() || rounds <= 0) return static_cast<int>(bad_faces.size());
+
   std::vector<std::vector<int>> star(static_cast<size_t>(nv));  // faces around each vertex
   for (Eigen::Index t = 0; t < nf; ++t)
     for (int k = 0; k < 3; ++k) star[static_cast<size_t>(F(t, k))].push_back(static_cast<int>(t));
@@ -120,48 +142,53 @@ int untangle_flipped_faces(const TriMesh& mesh, const std::vector<int>& fixed, i
     if (v >= 0 && v < nv) is_fixed[static_cast<size_t>(v)] = 1;
   const Eigen::VectorXd source_area = signed_face_areas(mesh.vertices, F);
 
-  auto is_bad = [&](Eigen::Index t) {
-    return !(image_area(mapped, F(t, 0), F(t, 1), F(t, 2)) > 0.0);
-  };
-  auto count_bad = [&] {
-    int n = 0;
-    for (Eigen::Index t = 0; t < nf; ++t) n += is_bad(t) ? 1 : 0;
-    return n;
-  };
-  // σ = det J of a face: image area over source area.
-  auto sigma = [&](Eigen::Index t) {
-    return image_area(mapped, F(t, 0), F(t, 1), F(t, 2)) / source_area[t];
-  };
-
-  int bad = count_bad();
+  // The region grows by one ring when a sweep makes no progress, up to kMaxRings rings around
+  // the bad faces; the work per sweep stays proportional to the region, not to the mesh.
+  constexpr int kMaxRings = 50;
+  constexpr double kEps = 1e-3;
+  std::vector<int> ring_of(static_cast<size_t>(nv), -1);
   int grow = 1;
-  for (int round = 0; round < rounds && bad > 0; ++round) {
-    // Free vertices of the bad faces and `grow` rings around them.
-    std::vector<char> active(static_cast<size_t>(nv), 0);
-    for (Eigen::Index t = 0; t < nf; ++t)
-      if (is_bad(t))
-        for (int k = 0; k < 3; ++k) active[static_cast<size_t>(F(t, k))] = 1;
-    for (int g = 0; g < grow; ++g) {
-      std::vector<char> next = active;
-      for (Eigen::Index v = 0; v < nv; ++v)
-        if (active[static_cast<size_t>(v)])
-          for (int t : star[static_cast<size_t>(v)])
-            for (int k = 0; k < 3; ++k) next[static_cast<size_t>(F(t, k))] = 1;
-      active.swap(next);
+  for (int round = 0; round < rounds && !bad_faces.empty(); ++round) {
+    // Breadth-first from the corners of the bad faces.
+    std::vector<int> region;
+    for (int t : bad_faces)
+      for (int k = 0; k < 3; ++k) {
+        const int v = F(t, k);
+        if (ring_of[static_cast<size_t>(v)] < 0) {
+          ring_of[static_cast<size_t>(v)] = 0;
+          region.push_back(v);
+        }
+      }
+    for (size_t head = 0; head < region.size(); ++head) {
+      const int v = region[head];
+      const int d = ring_of[static_cast<size_t>(v)];
+      if (d >= grow) continue;
+      for (int t : star[static_cast<size_t>(v)])
+        for (int k = 0; k < 3; ++k) {
+          const int u = F(t, k);
+          if (ring_of[static_cast<size_t>(u)] < 0) {
+            ring_of[static_cast<size_t>(u)] = d + 1;
+            region.push_back(u);
+          }
+        }
     }
-    // δ from the worst face of the region (Escobar et al.): δ² = ε(ε − σ_min) while faces are
-    // inverted or nearly so, 0 once every σ ≥ ε.
-    const double eps = 1e-3;
-    double sigma_min = std::numeric_limits<double>::infinity();
-    for (Eigen::Index v = 0; v < nv; ++v)
-      if (active[static_cast<size_t>(v)])
-        for (int t : star[static_cast<size_t>(v)]) sigma_min = std::min(sigma_min, sigma(t));
-    const double delta = sigma_min < eps ? std::sqrt(eps * (eps - sigma_min)) : 0.0;
+    for (int v : region) ring_of[static_cast<size_t>(v)] = -1;
 
-    for (Eigen::Index v = 0; v < nv; ++v) {
-      if (!active[static_cast<size_t>(v)] || is_fixed[static_cast<size_t>(v)]) continue;
-      std::vector<StarFace> faces;
+    // δ from the worst face of the region (Escobar et al.): δ² = ε(ε − σ_min) while faces are
+    // inverted or nearly so, 0 once every σ ≥ ε (σ = image area / source area = det J).
+    double sigma_min = std::numeric_limits<double>::infinity();
+    for (int v : region)
+      for (int t : star[static_cast<size_t>(v)])
+        sigma_min =
+            std::min(sigma_min, image_area(mapped, F(t, 0), F(t, 1), F(t, 2)) / source_area[t]);
+    const double delta = sigma_min < kEps ? std::sqrt(kEps * (kEps - sigma_min)) : 0.0;
+
+    std::vector<StarFace> faces;
+    for (int v : region) {
+      if (is_fixed[static_cast<size_t>(v)]) continue;
+      faces.clear();
       double scale = 0.0;
+      const Vec2 p0 = mapped.row(v).transpose();
       for (int t : star[static_cast<size_t>(v)]) {
         int k = 0;
         while (F(t, k) != v) ++k;
@@ -173,34 +200,27 @@ int untangle_flipped_faces(const TriMesh& mesh, const std::vector<int>& fixed, i
         s.col(0) = (mesh.vertices.row(ib) - mesh.vertices.row(v)).transpose();
         s.col(1) = (mesh.vertices.row(ic) - mesh.vertices.row(v)).transpose();
         f.s_inv = s.inverse();
+        f.w = f.s_inv.transpose() * Vec2(1.0, 1.0);
         f.weight = std::abs(source_area[t]);
-        scale = std::max({scale, (f.b - mapped.row(v).transpose()).norm(),
-                          (f.c - mapped.row(v).transpose()).norm()});
+        scale = std::max({scale, (f.b - p0).norm(), (f.c - p0).norm()});
         faces.push_back(f);
       }
       if (faces.empty() || !(scale > 0.0)) continue;
-      // Gradient descent with backtracking on the vertex's star energy (central differences;
-      // the star has a handful of faces, so this is cheap and needs no derivation to trust).
-      Vec2 p = mapped.row(v).transpose();
-      double energy = star_energy(faces, p, delta);
-      const double h = 1e-7 * scale;
-      for (int it = 0; it < 20; ++it) {
-        Vec2 g;
-        for (int d = 0; d < 2; ++d) {
-          Vec2 dp = Vec2::Zero();
-          dp[d] = h;
-          g[d] = (star_energy(faces, p + dp, delta) - star_energy(faces, p - dp, delta)) / (2 * h);
-        }
+      // A few steps of gradient descent with backtracking on the vertex's star energy; the
+      // sweeps repeat, so each visit need not converge.
+      Vec2 p = p0, g;
+      double energy = star_energy(faces, p, delta, &g);
+      for (int it = 0; it < 20 && std::isfinite(energy); ++it) {
         const double gn = g.norm();
         if (!(gn > 0.0) || !std::isfinite(gn)) break;
         double step = 0.5 * scale / gn;
         bool moved = false;
-        for (int ls = 0; ls < 30; ++ls, step *= 0.5) {
+        for (int ls = 0; ls < 20; ++ls, step *= 0.5) {
           const Vec2 q = p - step * g;
           const double e = star_energy(faces, q, delta);
           if (e < energy - 1e-4 * step * gn * gn) {
             p = q;
-            energy = e;
+            energy = star_energy(faces, p, delta, &g);
             moved = true;
             break;
           }
@@ -209,11 +229,22 @@ int untangle_flipped_faces(const TriMesh& mesh, const std::vector<int>& fixed, i
       }
       mapped.row(v) = p.transpose();
     }
-    const int now = count_bad();
-    if (now >= bad) ++grow;  // no progress: widen the region
-    bad = now;
+    // Only faces around the region can have changed.
+    std::vector<int> now;
+    for (int v : region)
+      for (int t : star[static_cast<size_t>(v)])
+        if (is_bad(t)) now.push_back(t);
+    std::sort(now.begin(), now.end());
+    now.erase(std::unique(now.begin(), now.end()), now.end());
+    if (now.size() >= bad_faces.size()) {
+      if (++grow > kMaxRings) {
+        bad_faces.swap(now);
+        break;  // the region is as large as it gets and nothing improves
+      }
+    }
+    bad_faces.swap(now);
   }
-  return bad;
+  return static_cast<int>(bad_faces.size());
 }
 
 Points2 stacked_targets(const MapConstraints& c) {
