@@ -232,3 +232,47 @@ TEST_CASE("bad morph inputs give clear errors", "[morph]") {
   CHECK(r.status == fdaqc::Status::kFallback);
   CHECK_THAT(r.message, Catch::Contains("does not reproduce the map"));
 }
+
+TEST_CASE("an intermediate frame that folds is untangled with its boundary kept", "[morph]") {
+  Plugins plugins;
+  const auto leaf = passiflora("Pedu1_5_1");
+  const auto sa = fdaqc::prepare_shape(leaf, 64, *plugins.p.mesher, false);
+  auto systems = fdaqc::make_lbs_systems(sa, *plugins.p.beltrami_solver);
+  const fdaqc::TriMesh& mesh = sa.mesh.mesh;
+  // A wildly anisotropic μ (|μ| = 0.99, argument alternating by face) with the source outline
+  // fixed: the discrete LBS solutions of τμ fold faces.
+  fdaqc::BeltramiField mu(mesh.n_faces());
+  for (Eigen::Index f = 0; f < mu.size(); ++f)
+    mu(f) = std::polar(0.99, (f % 2 == 0 ? 0.0 : 0.5 * 3.14159265358979) + 0.37 * (f % 7));
+  const fdaqc::BoundaryPath path(sa.curve, sa.curve.original.points, 0.0);
+  fdaqc::MorphOptions options;
+  options.steps = 4;
+  options.untangle_rounds = 0;
+  const fdaqc::MorphResult raw = fdaqc::morph_frames(mesh, mu, path, systems, options);
+  int folded = 0;
+  for (size_t k = 1; k + 1 < raw.frames.size(); ++k) folded += raw.frames[k].flipped_faces;
+  REQUIRE(folded > 0);  // the construction does fold
+  CHECK(!raw.bijective());
+  options.untangle_rounds = 50;
+  const fdaqc::MorphResult r = fdaqc::morph_frames(mesh, mu, path, systems, options);
+  int untangled = 0;
+  for (size_t k = 1; k + 1 < r.frames.size(); ++k) {
+    const auto& f = r.frames[k];
+    const auto& g = raw.frames[k];
+    untangled += f.untangled_faces;
+    if (g.flipped_faces == 0) {
+      CHECK(f.untangled_faces == 0);
+      CHECK(max_row_distance(f.vertices, g.vertices) == 0.0);  // untouched
+    } else if (f.untangled_faces > 0) {
+      CHECK(f.untangled_faces == g.flipped_faces);
+      CHECK(f.flipped_faces == 0);
+      CHECK(fdaqc::beltrami_stats(f.mu).flipped == 0);
+      // The boundary is γ_τ exactly.
+      CHECK(max_row_distance(f.vertices(mesh.boundary_loop, Eigen::all),
+                             g.vertices(mesh.boundary_loop, Eigen::all)) == 0.0);
+    }
+  }
+  CHECK(untangled > 0);
+  options.untangle_rounds = -1;
+  CHECK_THROWS_WITH(options.validate(), Catch::Contains("untangle_rounds must be >= 0"));
+}
