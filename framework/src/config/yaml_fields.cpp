@@ -132,8 +132,13 @@ void read_scalar(const YAML::Node& node, const std::string& file, const std::str
       if (k != "type" && k != "params")
         fail(kv.first, file, join_key(key, k), "unknown key; valid keys here: type, params");
     }
-    if (!node["type"]) fail(node, file, key, "missing 'type' (the plugin name)");
-    read_scalar(node["type"], file, join_key(key, "type"), out.type);
+    // Without `type` a slot keeps its default plugin (`overlap_corrector: {params: {...}}`, or
+    // `--set overlap_corrector.params.delta=0.8` on a config that names no corrector); a slot
+    // with no default (an entry of `metrics`) must name one.
+    if (node["type"])
+      read_scalar(node["type"], file, join_key(key, "type"), out.type);
+    else if (out.type.empty())
+      fail(node, file, key, "missing 'type' (the plugin name)");
     out.params = node["params"] ? YAML::Clone(node["params"]) : YAML::Node();
     if (out.params && !out.params.IsNull() && !out.params.IsMap())
       fail(node["params"], file, join_key(key, "params"), "expected a map of options");

@@ -164,4 +164,14 @@ TEST_CASE("run config: --set overrides and strict top level", "[config]") {
                     Contains("bad.yaml:") && Contains("invalid YAML"));
   CHECK_THROWS_WITH(fdaqc::parse_run_config("registrar: {type: x, parms: {}}\n", "r.yaml", "/", {}),
                     Contains("registrar.parms") && Contains("type, params"));
+  // A slot's params without a type keep the slot's default plugin, from YAML or from --set on a
+  // config that does not name the slot; a metric (no default plugin) must name its type.
+  auto defaulted = fdaqc::parse_run_config("overlap_corrector: {params: {delta: 0.8}}\n", "r.yaml",
+                                           "/", {"registrar.params.max_step=4"});
+  CHECK(defaulted.config.overlap_corrector.type == "truncate_smooth");
+  CHECK(defaulted.config.overlap_corrector.params["delta"].as<double>() == 0.8);
+  CHECK(defaulted.config.registrar.type == "shift_sparse_dp");
+  CHECK(defaulted.config.registrar.params["max_step"].as<int>() == 4);
+  CHECK_THROWS_WITH(fdaqc::parse_run_config("metrics:\n  - {params: {}}\n", "r.yaml", "/", {}),
+                    Contains("metrics[0]") && Contains("missing 'type'"));
 }
