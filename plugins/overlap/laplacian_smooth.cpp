@@ -10,15 +10,8 @@ LaplacianSmooth::LaplacianSmooth(const Options& options) : options_(options) {
 }
 
 MapResult LaplacianSmooth::correct(const MapConstraints& constraints, LbsSystems& systems) const {
-  CorrectionSettings s;
-  s.delta = options_.delta;
-  s.max_iterations = options_.max_iterations;
-  s.soft_fallback = options_.soft_fallback;
-  s.smooth = false;
+  CorrectionSettings s = options_.settings("laplacian_smooth");
   s.laplacian_passes = options_.passes;
-  s.untangle_rounds = options_.untangle_rounds;
-  s.stall_iterations = options_.stall_iterations;
-  s.name = "laplacian_smooth";
   return correct_overlaps(constraints, systems, s);
 }
 

@@ -10,14 +10,7 @@ TruncateOnly::TruncateOnly(const Options& options) : options_(options) {
 }
 
 MapResult TruncateOnly::correct(const MapConstraints& constraints, LbsSystems& systems) const {
-  CorrectionSettings s;
-  s.delta = options_.delta;
-  s.max_iterations = options_.max_iterations;
-  s.soft_fallback = options_.soft_fallback;
-  s.smooth = false;
-  s.untangle_rounds = options_.untangle_rounds;
-  s.name = "truncate_only";
-  return correct_overlaps(constraints, systems, s);
+  return correct_overlaps(constraints, systems, options_.settings("truncate_only"));
 }
 
 }  // namespace fdaqc

@@ -10,13 +10,8 @@ TruncateSmooth::TruncateSmooth(const Options& options) : options_(options) {
 }
 
 MapResult TruncateSmooth::correct(const MapConstraints& constraints, LbsSystems& systems) const {
-  CorrectionSettings s;
-  s.delta = options_.delta;
-  s.max_iterations = options_.max_iterations;
-  s.soft_fallback = options_.soft_fallback;
+  CorrectionSettings s = options_.settings("truncate_smooth");
   s.smooth = true;
-  s.untangle_rounds = options_.untangle_rounds;
-  s.name = "truncate_smooth";
   return correct_overlaps(constraints, systems, s);
 }
 

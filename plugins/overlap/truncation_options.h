@@ -1,0 +1,51 @@
+#pragma once
+// Options shared by the truncation correctors (`truncate_smooth`, `laplacian_smooth`,
+// `truncate_only`; SPEC §5): each plugin's Options derives from these and adds its own.
+#include <string>
+
+#include "fdaqc/config/fields.h"
+#include "fdaqc/qc/overlap_correction.h"
+
+namespace fdaqc {
+
+struct TruncationOptions {
+  // Truncation level δ of paper eq. (truncation); the paper uses 0.9.
+  double delta = 0.9;
+  // Hard-constraint re-solves after the first μ = 0 solve (the paper: 100).
+  int max_iterations = 100;
+  // If overlaps remain after max_iterations, solve once more with the boundary only (soft
+  // landmarks) and report the landmark residuals (status "fallback").
+  bool soft_fallback = true;
+  // Stop the re-solves early when the flipped count has not fallen for this many (0 = never,
+  // the paper).
+  int stall_iterations = 0;
+  // Local untangling sweeps if overlaps remain (untangle_flipped_faces; 0 = off, the paper).
+  int untangle_rounds = 0;
+
+  template <class V>
+  void visit(V& v) {
+    v.field("delta", delta, "truncation level delta", config::Range{0.0, 1.0, true, true});
+    v.field("max_iterations", max_iterations, "iteration cap", config::Range{0, 100000});
+    v.field("soft_fallback", soft_fallback, "boundary-only solve if overlaps remain");
+    v.field("stall_iterations", stall_iterations,
+            "stop after this many iterations without fewer flips (0 = never)",
+            config::Range{0, 100000});
+    v.field("untangle_rounds", untangle_rounds,
+            "local untangling sweeps if overlaps remain (0 = off)", config::Range{0, 100000});
+  }
+
+  /// The settings of correct_overlaps() for the corrector `name` (smoothing left off).
+  CorrectionSettings settings(const std::string& name) const {
+    CorrectionSettings s;
+    s.delta = delta;
+    s.max_iterations = max_iterations;
+    s.soft_fallback = soft_fallback;
+    s.stall_iterations = stall_iterations;
+    s.untangle_rounds = untangle_rounds;
+    s.smooth = false;
+    s.name = name;
+    return s;
+  }
+};
+
+}  // namespace fdaqc
