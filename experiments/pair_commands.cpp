@@ -1,6 +1,7 @@
 // `fdaqc register SOURCE TARGET` and `fdaqc map SOURCE TARGET`: one pair, from outline files,
 // images or `manifest.csv#id`.
 #include <cmath>
+#include <fstream>
 #include <iostream>
 #include <sstream>
 
@@ -12,9 +13,9 @@
 #include "fdaqc/core/errors.h"
 #include "fdaqc/core/stopwatch.h"
 #include "fdaqc/io/dataset.h"
-#include "fdaqc/mesh/openmesh_adapter.h"
 #include "fdaqc/pipeline/figures.h"
 #include "fdaqc/pipeline/map_pair.h"
+#include "fdaqc/pipeline/map_task.h"
 #include "fdaqc/pipeline/resolve.h"
 #include "fdaqc/pipeline/run_folder.h"
 #include "plugins/register_builtin.h"
@@ -135,10 +136,6 @@ void add_map_command(CLI::App& app) {
     const RunConfig& c = loaded.config;
     const Specimen a = io::load_specimen(r.source, c.dataset.loading);
     const Specimen b = io::load_specimen(r.target, c.dataset.loading);
-    const PreparedShape sa =
-        prepare_shape(a, c.dataset.n_samples, *pipeline.mesher, c.dataset.use_landmarks);
-    const PreparedShape sb =
-        prepare_shape(b, c.dataset.n_samples, *pipeline.mesher, c.dataset.use_landmarks);
     RunFolder folder(r.out);
     folder.write_resolved_config(pipeline.resolved);
     Provenance provenance;
@@ -146,57 +143,16 @@ void add_map_command(CLI::App& app) {
     provenance.seed = c.seed;
     provenance.threads = 1;
     folder.start(provenance);
-    auto start = std::chrono::steady_clock::now();
-    LbsSystems systems = make_lbs_systems(sa, *pipeline.beltrami_solver);
-    const double prepare_ms = ms_since(start);
-    const PairMapping m =
-        map_pair(sa, sb, *pipeline.registrar, *pipeline.overlap_corrector, systems);
-    const Eigen::VectorXd abs_mu = m.map.mu.cwiseAbs();
-    write_mesh_file(folder.file("source_mesh.ply"), sa.mesh.mesh, nullptr, {{"abs_mu", abs_mu}});
-    write_mesh_file(folder.file("mapped_mesh.ply"), sa.mesh.mesh, &m.map.mapped,
-                    {{"abs_mu", abs_mu}});
-    write_mesh_file(folder.file("source_mesh.obj"), sa.mesh.mesh);
-    write_mesh_file(folder.file("mapped_mesh.obj"), sa.mesh.mesh, &m.map.mapped);
-    std::ostringstream mu;
-    mu << "face,mu_re,mu_im,abs_mu\n";
-    for (Eigen::Index f = 0; f < m.map.mu.size(); ++f)
-      mu << f << "," << num(m.map.mu(f).real()) << "," << num(m.map.mu(f).imag()) << ","
-         << num(abs_mu(f)) << "\n";
-    write_file_atomic(folder.file("mu.csv"), mu.str());
-    write_correspondence_figure(sa.curve, sb.curve, m.registration, a.id + " -> " + b.id,
-                                folder.file("figures/correspondence"));
-    write_map_figure(sa.mesh.mesh, m.map, sb.curve.original, sa.landmarks, sb.landmarks,
-                     a.id + " -> " + b.id + " (FDA-QC map)", folder.file("figures/map"));
-    nlohmann::json j;
-    j["source"] = a.id;
-    j["target"] = b.id;
-    j["d_fda"] = m.registration.distance;
-    j["d_qc"] = m.map.mean_abs_mu;
-    j["max_abs_mu"] = m.map.max_abs_mu;
-    j["flipped_faces"] = m.map.flipped_faces;
-    j["bijective"] = m.map.bijective();
-    j["iterations"] = m.map.iterations;
-    j["branch"] = m.map.branch;
-    j["fallback"] = m.map.status == Status::kFallback;
-    j["status"] = to_string(m.map.status);
-    j["landmark_residual_max"] =
-        m.map.landmark_residuals.size() ? m.map.landmark_residuals.maxCoeff() : 0.0;
-    j["n_vertices"] = sa.mesh.mesh.n_vertices();
-    j["n_faces"] = sa.mesh.mesh.n_faces();
-    j["min_angle_deg"] = sa.mesh.quality.min_angle_deg;
-    j["time_ms"] = {{"mesh_source", sa.mesh_ms},
-                    {"mesh_target", sb.mesh_ms},
-                    {"registration", m.timings.registration_ms},
-                    {"lbs_prepare", prepare_ms},
-                    {"map", m.timings.map_ms}};
-    write_file_atomic(folder.file("summary.json"), j.dump(2) + "\n");
-    folder.finish(to_string(m.map.status));
+    // The same outputs as a `task: map` run config (pipeline/map_task.h).
+    const MapTaskSummary s = map_specimens(loaded, pipeline, a, b, folder);
+    folder.finish(s.status);
     if (r.json) {
-      std::cout << j.dump(2) << "\n";
+      std::ifstream in(folder.file("summary.json"));
+      std::cout << in.rdbuf();
     } else {
-      std::cout << a.id << " -> " << b.id << ": d_FDA " << num(m.registration.distance) << ", d_QC "
-                << num(m.map.mean_abs_mu) << ", flipped faces " << m.map.flipped_faces << " ("
-                << m.map.branch << "), " << sa.mesh.mesh.n_vertices() << " vertices\n";
+      std::cout << s.source << " -> " << s.target << ": d_FDA " << num(s.d_fda) << ", d_QC "
+                << num(s.d_qc) << ", flipped faces " << s.flipped_faces << " (" << s.branch << "), "
+                << s.n_vertices << " vertices\n";
       std::cerr << "fdaqc: results in " << r.out << "\n";
     }
   });

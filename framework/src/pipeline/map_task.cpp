@@ -52,6 +52,12 @@ MapTaskSummary run_map_task(const LoadedConfig& loaded, const ResolvedPipeline& 
   const Specimen b = io::load_specimen(target_spec, c.dataset.loading);
   folder.log("map: source " + a.id + " (" + source_spec + "), target " + b.id + " (" + target_spec +
              ")");
+  return map_specimens(loaded, pipeline, a, b, folder);
+}
+
+MapTaskSummary map_specimens(const LoadedConfig& loaded, const ResolvedPipeline& pipeline,
+                             const Specimen& a, const Specimen& b, RunFolder& folder) {
+  const RunConfig& c = loaded.config;
   const PreparedShape sa =
       prepare_shape(a, c.dataset.n_samples, *pipeline.mesher, c.dataset.use_landmarks);
   const PreparedShape sb =

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "fdaqc/config/run_config.h"
+#include "fdaqc/core/specimen.h"
 #include "fdaqc/pipeline/resolve.h"
 #include "fdaqc/pipeline/run_folder.h"
 
@@ -45,5 +46,12 @@ std::string resolve_specimen_reference(const LoadedConfig& loaded, const std::st
 /// Throws InputError / IOError naming the specimen or file for bad input.
 MapTaskSummary run_map_task(const LoadedConfig& loaded, const ResolvedPipeline& pipeline,
                             RunFolder& folder);
+
+/// The map of loaded specimens a → b with the plugins and dataset options of `loaded`, written
+/// into `folder` as the map task writes it (summary.json, mu.csv, correspondence.csv,
+/// corrector_log.csv, and meshes and figures unless map.meshes / map.figures are off); used by
+/// run_map_task and `fdaqc map`. Throws InputError naming the specimen for bad input.
+MapTaskSummary map_specimens(const LoadedConfig& loaded, const ResolvedPipeline& pipeline,
+                             const Specimen& a, const Specimen& b, RunFolder& folder);
 
 }  // namespace fdaqc
