@@ -72,7 +72,8 @@ void add_morph_command(CLI::App& app) {
       LbsSystems systems = make_lbs_systems(sa, *pipeline.beltrami_solver);
       const PairMorph m =
           morph_pair(sa, sb, *pipeline.registrar, *pipeline.overlap_corrector, systems, options);
-      const nlohmann::json j = write_morph_outputs(folder, "", sa, sb, m, c.morph.figures);
+      const nlohmann::json j =
+          write_morph_outputs(folder, "", sa, sb, m, pipeline, c.morph.figures);
       folder.log("morph " + a.id + " -> " + b.id + ": " + std::to_string(options.steps) +
                  " steps, status " + to_string(m.morph.status));
       folder.finish(to_string(m.morph.status));

@@ -150,9 +150,9 @@ void add_map_command(CLI::App& app) {
       std::ifstream in(folder.file("summary.json"));
       std::cout << in.rdbuf();
     } else {
-      std::cout << s.source << " -> " << s.target << ": d_FDA " << num(s.d_fda) << ", d_QC "
-                << num(s.d_qc) << ", flipped faces " << s.flipped_faces << " (" << s.branch << "), "
-                << s.n_vertices << " vertices\n";
+      std::cout << s.source << " -> " << s.target << ": d_FDA " << num(s.metric("d_fda"))
+                << ", d_QC " << num(s.metric("d_qc")) << ", flipped faces " << s.flipped_faces
+                << " (" << s.branch << "), " << s.n_vertices << " vertices\n";
       std::cerr << "fdaqc: results in " << r.out << "\n";
     }
   });

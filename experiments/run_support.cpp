@@ -83,9 +83,9 @@ std::filesystem::path execute_run(const LoadedConfig& loaded_in, const RunReques
       run_inspect(loaded, folder);
     } else if (task == "map") {
       const MapTaskSummary m = run_map_task(loaded, pipeline, folder);
-      std::cout << m.source << " -> " << m.target << ": d_FDA " << m.d_fda << ", d_QC " << m.d_qc
-                << ", flipped faces " << m.flipped_faces << " (" << m.branch << "), "
-                << m.n_vertices << " vertices\n";
+      std::cout << m.source << " -> " << m.target << ": d_FDA " << m.metric("d_fda") << ", d_QC "
+                << m.metric("d_qc") << ", flipped faces " << m.flipped_faces << " (" << m.branch
+                << "), " << m.n_vertices << " vertices\n";
     } else if (task == "analyze") {
       AnalyzeRequest analyze;
       analyze.threads = threads;

@@ -19,6 +19,7 @@
 #include "plugins/overlap/truncate_only.h"
 #include "plugins/overlap/truncate_smooth.h"
 // (metrics)
+#include "plugins/metrics/area_change.h"
 #include "plugins/metrics/basic_metrics.h"
 // (clusterers)
 #include "plugins/clusterers/gen_communities.h"
@@ -51,6 +52,7 @@ void register_builtin(Registries& r) {
   r.metrics.add<TeichmullerMeanMetric>("teichmuller_mean", "1/2 log K with K from mean |mu|");
   r.metrics.add<LandmarkResidualMetric>("landmark_residual",
                                         "max or mean landmark residual of the map");
+  r.metrics.add<AreaChangeMetric>("area_change", "|log area ratio| of the map, whole or per face");
   // Clusterers (SPEC §7).
   r.clusterers.add<GenCommunitiesClusterer>(
       "gen_communities", "kernel + adaptive thresholding + generalized Erdos number communities");

@@ -5,6 +5,7 @@
 
 #include "fdaqc/config/yaml_fields.h"
 #include "fdaqc/core/errors.h"
+#include "fdaqc/qc/beltrami.h"
 #include "plugins/metrics/mu_checks.h"
 
 namespace fdaqc {
@@ -21,7 +22,12 @@ double DFdaMetric::evaluate(const PairOutcome& pair) const {
 }
 
 double DQcMetric::evaluate(const PairOutcome& pair) const {
-  return checked_abs_mu(pair, "d_qc", !options_.allow_flipped_faces).mean();
+  const Eigen::Index f = pair.source_mesh.n_faces();
+  if (pair.map.mu.size() != f)
+    throw InputError("d_qc: " + pair_name(pair) + ": map has " +
+                     std::to_string(pair.map.mu.size()) + " Beltrami values for " +
+                     std::to_string(f) + " faces of the source mesh");
+  return d_qc(pair.map.mu);
 }
 
 double TeichmullerSupMetric::evaluate(const PairOutcome& pair) const {

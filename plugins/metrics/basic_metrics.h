@@ -1,7 +1,7 @@
 #pragma once
 // The metric plugins of SPEC §7 (one small class each; they share mu_checks.h):
 //   d_fda              registration.distance (paper eq. dfda)
-//   d_qc               (1/|F|) Σ_T |μ(T)| over the faces of the source mesh (paper eq. dqc_bee)
+//   d_qc               d_QC = (1/|F|) Σ_T |μ(T)| over the source faces (paper eq. dqc_bee)
 //   teichmuller_sup    ½ log K, K = (1+‖μ‖∞)/(1-‖μ‖∞)
 //   teichmuller_mean   ½ log K, K built from mean|μ|
 //   landmark_residual  max or mean of map.landmark_residuals (0 if there are none)
@@ -26,21 +26,13 @@ class DFdaMetric : public Metric {
 class DQcMetric : public Metric {
  public:
   struct Options {
-    /// Accept faces with |μ| ≥ 1 (flipped faces left by the overlap corrector) and average
-    /// them like any other; by default they are a SolverError so they cannot slip in.
-    bool allow_flipped_faces = false;
     template <class V>
-    void visit(V& v) {
-      v.field("allow_flipped_faces", allow_flipped_faces,
-              "average faces with |mu| >= 1 instead of failing");
-    }
+    void visit(V&) {}
   };
-  explicit DQcMetric(const Options& options) : options_(options) {}
-  /// Recomputed from map.mu (not map.mean_abs_mu). SolverError on a non-finite μ.
+  explicit DQcMetric(const Options&) {}
+  /// d_qc(map.mu) (fdaqc/qc/beltrami.h): the same value as map.mean_abs_mu, flipped faces
+  /// included with their |μ|. InputError if map.mu does not have one value per source face.
   double evaluate(const PairOutcome& pair) const override;
-
- private:
-  Options options_;
 };
 
 class TeichmullerSupMetric : public Metric {

@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "fdaqc/core/errors.h"
+#include "fdaqc/qc/beltrami.h"
 #include "plugins/register_builtin.h"
 
 using namespace fdaqc;
@@ -60,12 +61,19 @@ TEST_CASE("every metric passes the conformance suite", "[metric]") {
       const double v = m->evaluate(f.pair());
       CHECK(std::isfinite(v));
       CHECK(v >= 0.0);
-      // NaN everywhere is a SolverError, never a NaN result.
+      // NaN everywhere: a SolverError or a finite value ≥ 0 (d_qc counts a non-finite μ as a
+      // flip, |μ| = 1), never a NaN result.
       const double nan = std::numeric_limits<double>::quiet_NaN();
       f.registration.distance = nan;
       f.map.mu[1] = Complex(nan, 0.0);
       f.map.landmark_residuals[2] = nan;
-      CHECK_THROWS_AS(m->evaluate(f.pair()), SolverError);
+      try {
+        const double w = m->evaluate(f.pair());
+        CHECK(std::isfinite(w));
+        CHECK(w >= 0.0);
+      } catch (const SolverError&) {
+        SUCCEED("refused with SolverError");
+      }
     }
   }
 }
@@ -96,10 +104,12 @@ TEST_CASE("metric values on a hand-built pair", "[metric]") {
   CHECK_THROWS_WITH(reg.create("teichmuller_sup")->evaluate(f.pair()),
                     Contains("face 1") && Contains(">= 1"));
   CHECK_THROWS_AS(reg.create("teichmuller_mean")->evaluate(f.pair()), SolverError);
-  CHECK_THROWS_AS(reg.create("d_qc")->evaluate(f.pair()), SolverError);
-  YAML::Node allow(YAML::NodeType::Map);
-  allow["allow_flipped_faces"] = true;
-  CHECK(reg.create("d_qc", allow)->evaluate(f.pair()) == Approx(0.65));
+  // d_QC has one definition: a flipped face counts with its |μ|, as in map.mean_abs_mu.
+  CHECK(reg.create("d_qc")->evaluate(f.pair()) == Approx(0.65));
+  CHECK(reg.create("d_qc")->evaluate(f.pair()) == fdaqc::d_qc(f.map.mu));
+  f.map.mu[0] = Complex(std::numeric_limits<double>::infinity(), 0.0);
+  CHECK(reg.create("d_qc")->evaluate(f.pair()) == Approx((1.0 + 1.2) / 2.0));
+  f.map.mu[0] = Complex(0.1, 0.0);
   // One μ per face of the source mesh.
   f.map.mu = BeltramiField::Zero(3);
   CHECK_THROWS_WITH(reg.create("d_qc")->evaluate(f.pair()), Contains("3 Beltrami values for 2"));

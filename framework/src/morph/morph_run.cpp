@@ -10,10 +10,12 @@
 #include "fdaqc/config/yaml_fields.h"
 #include "fdaqc/core/atomic_file.h"
 #include "fdaqc/core/errors.h"
+#include "fdaqc/core/record_io.h"
 #include "fdaqc/io/csv.h"
 #include "fdaqc/io/dataset.h"
 #include "fdaqc/mesh/geometry.h"
 #include "fdaqc/mesh/openmesh_adapter.h"
+#include "fdaqc/morph/morph_records.h"
 #include "fdaqc/pipeline/figures.h"
 #include "fdaqc/pipeline/progress.h"
 #include "fdaqc/qc/beltrami.h"
@@ -22,6 +24,11 @@
 namespace fdaqc {
 
 namespace {
+
+// The text of a number of a record's JSON ("" if absent or missing).
+std::string json_number(const nlohmann::json& j, const char* key) {
+  return j.contains(key) && j.at(key).is_number() ? record_number(j.at(key).get<double>()) : "";
+}
 
 std::string num(double x) { return std::isfinite(x) ? config::shortest_double(x) : ""; }
 
@@ -215,7 +222,8 @@ void write_series_growth_figure(const std::vector<PreparedShape>& shapes,
 
 nlohmann::json write_morph_outputs(RunFolder& folder, const std::string& prefix,
                                    const PreparedShape& source, const PreparedShape& target,
-                                   const PairMorph& pm, bool figures) {
+                                   const PairMorph& pm, const ResolvedPipeline& pipeline,
+                                   bool figures) {
   const TriMesh& mesh = source.mesh.mesh;
   const MorphResult& m = pm.morph;
   const std::string a = source.specimen ? source.specimen->id : "source";
@@ -243,42 +251,35 @@ nlohmann::json write_morph_outputs(RunFolder& folder, const std::string& prefix,
                      {"rotation_from_source", from_source.rotation_change}});
   }
 
-  std::ostringstream frames;
-  frames << "frame,tau,area,outline_area,perimeter,flipped_faces,untangled_faces,mean_abs_mu,"
-            "max_abs_mu,"
-            "boundary_in_order,closure_iterations,closure_residual\n";
+  std::vector<MorphFrameRecord> frames;
   for (size_t k = 0; k < m.frames.size(); ++k) {
     const MorphFrame& f = m.frames[k];
     ClosedCurve outline;
     outline.points = f.boundary;
     const BeltramiStats s = beltrami_stats(f.mu);
-    frames << k << "," << num(f.tau) << "," << num(f.area) << "," << num(signed_area(outline))
-           << "," << num(perimeter(outline)) << "," << f.flipped_faces << "," << f.untangled_faces
-           << "," << num(s.mean_abs) << "," << num(s.max_abs) << ","
-           << (f.boundary_in_order ? "true" : "false") << "," << f.closure_iterations << ","
-           << num(f.closure_residual) << "\n";
+    frames.push_back({static_cast<int>(k), f.tau, f.area, signed_area(outline), perimeter(outline),
+                      f.flipped_faces, f.untangled_faces, s.mean_abs, s.max_abs,
+                      f.boundary_in_order, f.closure_iterations, f.closure_residual});
   }
-  write_file_atomic(folder.file(prefix + "frames.csv"), frames.str());
+  write_file_atomic(folder.file(prefix + "frames.csv"), io::records_csv(frames));
 
-  std::ostringstream trans, fields;
-  trans << "step,tau_from,tau_to,outline_area_ratio,weighted_area_change,area_change_min,"
-           "area_change_median,area_change_max,mean_abs_rotation,rotation_min,rotation_max,"
-           "inverted_faces\n";
+  std::vector<MorphTransitionRecord> transitions;
+  std::ostringstream fields;
   fields << "step,tau_from,tau_to,face,area_change,rotation_change\n";
   for (size_t k = 0; k < m.transitions.size(); ++k) {
     const MorphTransition& t = m.transitions[k];
     const double t0 = m.frames[static_cast<size_t>(t.from)].tau;
     const double t1 = m.frames[static_cast<size_t>(t.to)].tau;
-    trans << k << "," << num(t0) << "," << num(t1) << "," << num(t.outline_area_ratio) << ","
-          << num(t.weighted_area_change) << "," << num(quantile(t.area_change, 0.0)) << ","
-          << num(quantile(t.area_change, 0.5)) << "," << num(quantile(t.area_change, 1.0)) << ","
-          << num(t.mean_abs_rotation) << "," << num(quantile(t.rotation_change, 0.0)) << ","
-          << num(quantile(t.rotation_change, 1.0)) << "," << t.inverted_faces << "\n";
+    transitions.push_back({static_cast<int>(k), t0, t1, t.outline_area_ratio,
+                           t.weighted_area_change, quantile(t.area_change, 0.0),
+                           quantile(t.area_change, 0.5), quantile(t.area_change, 1.0),
+                           t.mean_abs_rotation, quantile(t.rotation_change, 0.0),
+                           quantile(t.rotation_change, 1.0), t.inverted_faces});
     for (Eigen::Index f = 0; f < t.area_change.size(); ++f)
       fields << k << "," << num(t0) << "," << num(t1) << "," << f << "," << num(t.area_change(f))
              << "," << num(t.rotation_change(f)) << "\n";
   }
-  write_file_atomic(folder.file(prefix + "transitions.csv"), trans.str());
+  write_file_atomic(folder.file(prefix + "transitions.csv"), io::records_csv(transitions));
   write_file_atomic(folder.file(prefix + "growth_fields.csv"), fields.str());
 
   std::ostringstream bnd;
@@ -306,43 +307,30 @@ nlohmann::json write_morph_outputs(RunFolder& folder, const std::string& prefix,
                              folder.file(prefix + "figures/growth_maps"));
   }
 
-  nlohmann::json j;
-  j["source"] = a;
-  j["target"] = b;
-  j["steps"] = k_steps;
-  j["d_fda"] = pm.mapping.registration.distance;
-  j["geodesic_angle"] = m.geodesic_angle;
-  j["d_qc"] = map.mean_abs_mu;
-  j["map_flipped_faces"] = map.flipped_faces;
-  j["map_branch"] = map.branch;
-  j["truncated_faces"] = m.truncated_faces;
-  j["bijective"] = m.bijective();
-  j["status"] = to_string(m.status);
-  if (!m.message.empty()) j["message"] = m.message;
-  j["n_vertices"] = mesh.n_vertices();
-  j["n_faces"] = mesh.n_faces();
-  nlohmann::json fr = nlohmann::json::array();
-  for (const MorphFrame& f : m.frames)
-    fr.push_back({{"tau", f.tau},
-                  {"area", f.area},
-                  {"flipped_faces", f.flipped_faces},
-                  {"untangled_faces", f.untangled_faces},
-                  {"boundary_in_order", f.boundary_in_order},
-                  {"closure_iterations", f.closure_iterations}});
-  j["frames"] = fr;
-  nlohmann::json tr = nlohmann::json::array();
-  for (const MorphTransition& t : m.transitions)
-    tr.push_back({{"tau_from", m.frames[static_cast<size_t>(t.from)].tau},
-                  {"tau_to", m.frames[static_cast<size_t>(t.to)].tau},
-                  {"outline_area_ratio", t.outline_area_ratio},
-                  {"weighted_area_change", t.weighted_area_change},
-                  {"mean_abs_rotation", t.mean_abs_rotation},
-                  {"inverted_faces", t.inverted_faces}});
-  j["transitions"] = tr;
-  j["time_ms"] = {{"mesh_source", source.mesh_ms},
-                  {"registration", pm.mapping.timings.registration_ms},
-                  {"map", pm.mapping.timings.map_ms},
-                  {"morph", pm.morph_ms}};
+  MorphSummary summary;
+  summary.source = a;
+  summary.target = b;
+  summary.steps = k_steps;
+  const PairOutcome outcome{*source.specimen, *target.specimen, mesh, pm.mapping.registration, map};
+  summary.metrics = evaluate_metrics(pipeline, outcome, summary.error);
+  summary.geodesic_angle = m.geodesic_angle;
+  summary.map_flipped_faces = map.flipped_faces;
+  summary.map_branch = map.branch;
+  summary.truncated_faces = m.truncated_faces;
+  summary.bijective = m.bijective();
+  summary.status = to_string(m.status);
+  summary.message = m.message;
+  summary.n_vertices = static_cast<int>(mesh.n_vertices());
+  summary.n_faces = static_cast<int>(mesh.n_faces());
+  summary.mesh_source_ms = source.mesh_ms;
+  summary.registration_ms = pm.mapping.timings.registration_ms;
+  summary.map_ms = pm.mapping.timings.map_ms;
+  summary.morph_ms = pm.morph_ms;
+  nlohmann::json j = record_to_json(summary);
+  j["frames"] = nlohmann::json::array();
+  for (const auto& f : frames) j["frames"].push_back(record_to_json(f));
+  j["transitions"] = nlohmann::json::array();
+  for (const auto& t : transitions) j["transitions"].push_back(record_to_json(t));
   write_file_atomic(folder.file(prefix + "summary.json"), j.dump(2) + "\n");
   return j;
 }
@@ -406,12 +394,13 @@ void run_morph(const LoadedConfig& loaded, const ResolvedPipeline& pipeline, Run
     const std::string prefix =
         pair ? ""
              : "pairs/" + std::to_string(k) + "_" + a.specimen->id + "_to_" + b.specimen->id + "/";
-    write_morph_outputs(folder, prefix, a, b, pm, o.figures);
+    const nlohmann::json summary =
+        write_morph_outputs(folder, prefix, a, b, pm, pipeline, o.figures);
     double ratio = 1.0;
     for (const auto& t : pm.morph.transitions) ratio *= t.outline_area_ratio;
     series << k << "," << io::csv_field(a.specimen->id) << "," << io::csv_field(b.specimen->id)
-           << "," << io::csv_field(prefix) << "," << num(pm.mapping.registration.distance) << ","
-           << num(pm.mapping.map.mean_abs_mu) << "," << num(ratio) << ","
+           << "," << io::csv_field(prefix) << "," << json_number(summary, "d_fda") << ","
+           << json_number(summary, "d_qc") << "," << num(ratio) << ","
            << (pm.morph.bijective() ? "true" : "false") << "," << to_string(pm.morph.status)
            << "\n";
     folder.log("morph " + a.specimen->id + " -> " + b.specimen->id + ": d_FDA " +

@@ -18,6 +18,7 @@
 #include "fdaqc/config/yaml_fields.h"
 #include "fdaqc/core/atomic_file.h"
 #include "fdaqc/core/errors.h"
+#include "fdaqc/core/record_io.h"
 #include "fdaqc/core/stopwatch.h"
 #include "fdaqc/io/csv.h"
 #include "fdaqc/pipeline/analyze.h"
@@ -34,25 +35,21 @@ using config::location;
 
 const std::vector<std::string> kTopLevelKeys = {"base", "set", "grid", "metrics", "plot"};
 
-// Metrics of a map base (from MapTaskSummary). The first kDefaultMapMetrics are the defaults.
-const std::vector<std::string> kMapMetrics = {"d_fda",
-                                              "d_qc",
-                                              "max_abs_mu",
-                                              "flipped_faces",
-                                              "iterations",
-                                              "branch",
-                                              "landmark_residual_max",
-                                              "registration_ms",
-                                              "map_ms",
-                                              "bijective",
-                                              "map_status",
-                                              "landmark_residual_mean",
-                                              "n_vertices",
-                                              "mesh_ms"};
-constexpr size_t kDefaultMapMetrics = 9;
+// Default columns of a map base, in order; any field of MapTaskSummary or metric of the base
+// run can be asked for (map_columns).
+const std::vector<std::string> kDefaultMapColumns = {"d_fda",
+                                                     "d_qc",
+                                                     "max_abs_mu",
+                                                     "flipped_faces",
+                                                     "iterations",
+                                                     "branch",
+                                                     "landmark_residual_max",
+                                                     "registration_ms",
+                                                     "map_ms"};
 
-// Metrics of an analyze base (read back from the variant's scores, sweep, PERMANOVA and pair
-// tables, which are the analysis's own outputs).
+// Columns of an analyze base (read back from the variant's scores, sweep, PERMANOVA and pair
+// tables, which are the analysis's own outputs), besides mean_<metric> for every metric of the
+// run. The first kDefaultAnalyzeMetrics are the defaults.
 const std::vector<std::string> kAnalyzeMetrics = {"beta_star",
                                                   "n_clusters",
                                                   "ari",
@@ -69,13 +66,33 @@ const std::vector<std::string> kAnalyzeMetrics = {"beta_star",
                                                   "n_singletons",
                                                   "permanova_r2",
                                                   "permanova_p",
-                                                  "pairs",
-                                                  "mean_d_fda",
-                                                  "mean_d_qc"};
+                                                  "pairs"};
 constexpr size_t kDefaultAnalyzeMetrics = 12;
 
-// Metrics that are text, not numbers (cannot be plotted).
-const std::set<std::string> kTextMetrics = {"branch", "map_status", "bijective"};
+// `map_status` names the map record's `status` (the ablation row has a status of its own).
+std::string map_field_name(const std::string& column) {
+  return column == "map_status" ? "status" : column;
+}
+
+// Every column a base can tabulate, with its kind: the map record's fields (metrics of the base
+// run expanded), or the analysis table above plus mean_<metric>.
+std::vector<FieldInfo> ablation_columns(const std::string& task,
+                                        const std::vector<std::string>& metric_names) {
+  std::vector<FieldInfo> out;
+  if (task == "map") {
+    MapTaskSummary s;
+    for (const auto& m : metric_names) s.metrics.push_back({m});
+    out = record_fields(s);
+    out.push_back({"map_status", FieldKind::kText, "the map's status"});
+  } else if (task == "analyze") {
+    for (const auto& n : kAnalyzeMetrics) out.push_back({n, FieldKind::kNumber, ""});
+    for (const auto& m : metric_names)
+      out.push_back({"mean_" + m, FieldKind::kNumber, "mean over the mapped pairs"});
+  } else {
+    throw ConfigError("ablation: task '" + task + "' cannot be ablated (map or analyze)");
+  }
+  return out;
+}
 
 std::string num(double x) { return config::shortest_double(x); }
 
@@ -142,38 +159,7 @@ std::string comparable_resolved(const YAML::Node& resolved) {
 std::vector<std::string> map_metrics(const MapTaskSummary& s,
                                      const std::vector<std::string>& names) {
   std::vector<std::string> out;
-  for (const auto& n : names) {
-    if (n == "d_fda")
-      out.push_back(num(s.d_fda));
-    else if (n == "d_qc")
-      out.push_back(num(s.d_qc));
-    else if (n == "max_abs_mu")
-      out.push_back(num(s.max_abs_mu));
-    else if (n == "flipped_faces")
-      out.push_back(std::to_string(s.flipped_faces));
-    else if (n == "iterations")
-      out.push_back(std::to_string(s.iterations));
-    else if (n == "branch")
-      out.push_back(s.branch);
-    else if (n == "landmark_residual_max")
-      out.push_back(num(s.landmark_residual_max));
-    else if (n == "landmark_residual_mean")
-      out.push_back(num(s.landmark_residual_mean));
-    else if (n == "registration_ms")
-      out.push_back(num(s.registration_ms));
-    else if (n == "map_ms")
-      out.push_back(num(s.map_ms));
-    else if (n == "mesh_ms")
-      out.push_back(num(s.mesh_ms));
-    else if (n == "bijective")
-      out.push_back(s.bijective ? "true" : "false");
-    else if (n == "map_status")
-      out.push_back(s.status);
-    else if (n == "n_vertices")
-      out.push_back(std::to_string(s.n_vertices));
-    else
-      out.push_back("");
-  }
+  for (const auto& n : names) out.push_back(record_cell(s, map_field_name(n)));
   return out;
 }
 
@@ -225,8 +211,10 @@ std::vector<std::string> analyze_metrics(const std::filesystem::path& dir,
   {
     const io::CsvTable t = io::read_csv(dir / "pairs.csv", io::CsvHeader::kYes);
     long pairs = 0, failed = 0, flips = 0;
-    double iterations = 0, residual = 0, ms = 0, fda = 0, qc = 0;
+    double iterations = 0, residual = 0, ms = 0;
     long ok = 0;
+    // mean_<metric> for every metric column of pairs.csv (missing values are left out).
+    std::map<std::string, std::pair<double, long>> metric_sums;
     for (const auto& r : t.rows) {
       ++pairs;
       if (field_text(t, r, "status") == "error") {
@@ -238,8 +226,16 @@ std::vector<std::string> analyze_metrics(const std::filesystem::path& dir,
       iterations += field_number(t, r, "iterations");
       residual = std::max(residual, field_number(t, r, "landmark_residual_max"));
       ms += field_number(t, r, "ms");
-      fda += field_number(t, r, "d_fda");
-      qc += field_number(t, r, "d_qc");
+      for (const auto& n : names) {
+        if (n.rfind("mean_", 0) != 0) continue;
+        const int col = t.column(n.substr(5));
+        double value = 0.0;
+        if (col < 0 || col >= static_cast<int>(r.fields.size())) continue;
+        if (!io::parse_number(r.fields[static_cast<size_t>(col)], value)) continue;
+        auto& [sum, count] = metric_sums[n];
+        sum += value;
+        ++count;
+      }
     }
     v["pairs"] = std::to_string(pairs);
     v["failed_pairs"] = std::to_string(failed);
@@ -248,9 +244,10 @@ std::vector<std::string> analyze_metrics(const std::filesystem::path& dir,
       v["mean_iterations"] = num(iterations / static_cast<double>(ok));
       v["max_landmark_residual"] = num(residual);
       v["mean_pair_ms"] = num(ms / static_cast<double>(ok));
-      v["mean_d_fda"] = num(fda / static_cast<double>(ok));
-      v["mean_d_qc"] = num(qc / static_cast<double>(ok));
     }
+    for (const auto& [name, sum_count] : metric_sums)
+      if (sum_count.second > 0)
+        v[name] = num(sum_count.first / static_cast<double>(sum_count.second));
   }
   std::vector<std::string> out;
   for (const auto& n : names) out.push_back(v.count(n) ? v[n] : "");
@@ -438,16 +435,18 @@ void write_figure(const AblationConfig& c, const std::vector<AblationRow>& rows,
 
 // ---------------------------------------------------------------------------------------------
 
-const std::vector<std::string>& ablation_metric_names(const std::string& task) {
-  if (task == "map") return kMapMetrics;
-  if (task == "analyze") return kAnalyzeMetrics;
-  throw ConfigError("ablation: task '" + task + "' cannot be ablated (map or analyze)");
+std::vector<std::string> ablation_metric_names(const std::string& task,
+                                               const std::vector<std::string>& metric_names) {
+  std::vector<std::string> names;
+  for (const auto& f : ablation_columns(task, metric_names)) names.push_back(f.name);
+  return names;
 }
 
 std::vector<std::string> default_ablation_metrics(const std::string& task) {
-  const auto& all = ablation_metric_names(task);
-  const size_t n = task == "map" ? kDefaultMapMetrics : kDefaultAnalyzeMetrics;
-  return {all.begin(), all.begin() + static_cast<long>(n)};
+  if (task == "map") return kDefaultMapColumns;
+  if (task == "analyze")
+    return {kAnalyzeMetrics.begin(), kAnalyzeMetrics.begin() + kDefaultAnalyzeMetrics};
+  throw ConfigError("ablation: task '" + task + "' cannot be ablated (map or analyze)");
 }
 
 YAML::Node AblationConfig::resolved() const {
@@ -507,6 +506,7 @@ AblationConfig parse_ablation_config(const std::string& yaml_text, const std::st
         fail(set[k], file, "set." + std::to_string(k), "expected key.path=value");
   }
   LoadedConfig base_loaded;
+  std::vector<std::string> base_metrics;
   try {
     // A key below a plugin slot (`registrar.params.max_step`) set on a base that leaves the slot
     // at its default would create a slot without `type`, which the run config rejects. Such
@@ -528,7 +528,7 @@ AblationConfig parse_ablation_config(const std::string& yaml_text, const std::st
     }
     c.set.insert(c.set.begin(), implied.begin(), implied.end());
     base_loaded = load_with(c, c.set);
-    resolve_pipeline(base_loaded, registries);
+    base_metrics = resolve_pipeline(base_loaded, registries).metric_names();
   } catch (const Error& e) {
     fail(base, file, "base", std::string("the base config does not load: ") + e.what());
   }
@@ -581,7 +581,7 @@ AblationConfig parse_ablation_config(const std::string& yaml_text, const std::st
   // metrics and plot.
   if (const YAML::Node m = root["metrics"]) {
     c.metrics = read_string_list(m, file, "metrics");
-    const auto& names = ablation_metric_names(c.task);
+    const auto names = ablation_metric_names(c.task, base_metrics);
     for (size_t k = 0; k < c.metrics.size(); ++k) {
       if (std::find(names.begin(), names.end(), c.metrics[k]) == names.end())
         fail(m[k], file, "metrics." + std::to_string(k),
@@ -595,6 +595,10 @@ AblationConfig parse_ablation_config(const std::string& yaml_text, const std::st
   } else {
     c.metrics = default_ablation_metrics(c.task);
   }
+  for (const auto& f : ablation_columns(c.task, base_metrics))
+    if ((f.kind == FieldKind::kText || f.kind == FieldKind::kBool) &&
+        std::count(c.metrics.begin(), c.metrics.end(), f.name))
+      c.text_metrics.push_back(f.name);
   c.plot_metric = c.task == "map" ? "d_qc" : "ari";
   if (const YAML::Node plot = root["plot"]) {
     if (!plot.IsMap()) fail(plot, file, "plot", "expected a map (metric)");
@@ -605,7 +609,7 @@ AblationConfig parse_ablation_config(const std::string& yaml_text, const std::st
       if (!pm.IsScalar()) fail(pm, file, "plot.metric", "expected a metric name");
       c.plot_metric = pm.Scalar();
       if (std::find(c.metrics.begin(), c.metrics.end(), c.plot_metric) == c.metrics.end() ||
-          kTextMetrics.count(c.plot_metric))
+          std::count(c.text_metrics.begin(), c.text_metrics.end(), c.plot_metric))
         fail(pm, file, "plot.metric",
              "'" + c.plot_metric + "' is not a numeric column of this ablation; columns: " +
                  config::join_choices(c.metrics));
@@ -824,7 +828,8 @@ void write_ablation_outputs(const AblationConfig& c, const std::vector<AblationR
   md << " time (s) |\n|---|";
   for (size_t k = 0; k < c.axes.size(); ++k) md << "---|";
   md << "---|";
-  for (const auto& m : c.metrics) md << (kTextMetrics.count(m) ? "---|" : "---:|");
+  for (const auto& m : c.metrics)
+    md << (std::count(c.text_metrics.begin(), c.text_metrics.end(), m) ? "---|" : "---:|");
   md << "---:|\n";
   bool any_failed = false;
   for (const auto& r : rows) {

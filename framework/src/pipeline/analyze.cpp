@@ -13,6 +13,7 @@
 #include "fdaqc/config/yaml_fields.h"
 #include "fdaqc/core/atomic_file.h"
 #include "fdaqc/core/errors.h"
+#include "fdaqc/core/record_io.h"
 #include "fdaqc/io/csv.h"
 #include "fdaqc/io/dataset.h"
 #include "fdaqc/pipeline/progress.h"
@@ -32,25 +33,6 @@ std::vector<Specimen> load_specimens(const LoadedConfig& loaded, RunFolder& fold
 }
 
 std::string num(double x) { return config::shortest_double(x); }
-
-void write_pairs_csv(const std::vector<Specimen>& specimens, const std::vector<PairRecord>& records,
-                     const ResolvedPipeline& pipeline, const std::filesystem::path& path) {
-  std::ostringstream s;
-  s << "i,j,source,target,d_fda,d_qc";
-  for (const auto& [name, metric] : pipeline.metrics) s << "," << name;
-  s << ",flipped_faces,iterations,landmark_residual_max,status,branch,ms,error\n";
-  for (const auto& r : records) {
-    s << r.i << "," << r.j << "," << io::csv_field(specimens[static_cast<size_t>(r.i)].id) << ","
-      << io::csv_field(specimens[static_cast<size_t>(r.j)].id) << "," << num(r.d_fda) << ","
-      << num(r.d_qc);
-    for (size_t m = 0; m < pipeline.metrics.size(); ++m)
-      s << "," << (m < r.metrics.size() && std::isfinite(r.metrics[m]) ? num(r.metrics[m]) : "");
-    s << "," << r.flipped_faces << "," << r.iterations << "," << num(r.landmark_residual_max) << ","
-      << r.status << "," << io::csv_field(r.branch) << "," << num(std::round(r.ms * 1000) / 1000)
-      << "," << io::csv_field(r.error) << "\n";
-  }
-  write_file_atomic(path, s.str());
-}
 
 void write_beta_figure(const analysis::BetaSweepResult& sweep, const std::string& title,
                        const std::filesystem::path& stem) {
@@ -109,36 +91,39 @@ void finish_analysis(const std::vector<Specimen>& specimens, const std::vector<P
     ids.push_back(s.id);
     label_strings.push_back(s.label);
   }
-  write_pairs_csv(specimens, records, pipeline, folder.file("pairs.csv"));
+  // pairs.csv: one row per ordered pair, the columns of PairRecord's field list.
+  write_file_atomic(folder.file("pairs.csv"), io::records_csv(records));
 
-  std::vector<std::pair<int, int>> filled;
-  const Eigen::MatrixXd fda_dir = directed_matrix(records, n, &PairRecord::d_fda, &filled);
-  const Eigen::MatrixXd qc_dir = directed_matrix(records, n, &PairRecord::d_qc);
-  for (const auto& [i, j] : filled)
-    folder.log("pair " + ids[static_cast<size_t>(i)] + " -> " + ids[static_cast<size_t>(j)] +
-               " failed; its entries use the reverse direction");
+  // Every metric gets its directed and symmetrised matrix; the two that D(β) fuses
+  // (analysis.fuse, checked by resolve_pipeline) must exist and are also normalised (§3.3).
+  const FuseOptions& fuse = loaded.config.analysis.fuse;
   auto write = [&](const std::string& name, const Eigen::MatrixXd& m) {
     analysis::write_matrix_csv({ids, m}, folder.file("matrices/" + name + ".csv"));
   };
-  write("d_fda_directed", fda_dir);
-  write("d_qc_directed", qc_dir);
-  const Eigen::MatrixXd fda = analysis::symmetrise(fda_dir);
-  const Eigen::MatrixXd qc = analysis::symmetrise(qc_dir);
-  write("d_fda", fda);
-  write("d_qc", qc);
-  const Eigen::MatrixXd fda_n = analysis::robust_normalise(fda);
-  const Eigen::MatrixXd qc_n = analysis::robust_normalise(qc);
-  write("d_fda_normalised", fda_n);
-  write("d_qc_normalised", qc_n);
-  for (size_t m = 0; m < pipeline.metrics.size(); ++m) {
+  std::map<std::string, Eigen::MatrixXd> symmetric;
+  for (const std::string& name : pipeline.metric_names()) {
+    const bool fused = name == fuse.boundary || name == fuse.interior;
+    std::vector<std::pair<int, int>> filled;
+    Eigen::MatrixXd dir;
     try {
-      const Eigen::MatrixXd dir = directed_metric_matrix(records, n, m);
-      write(pipeline.metrics[m].first + "_directed", dir);
-      write(pipeline.metrics[m].first, analysis::symmetrise(dir));
+      dir = directed_matrix(records, n, name, &filled);
     } catch (const SolverError& e) {
-      folder.log("metric " + pipeline.metrics[m].first + ": no matrix written (" + e.what() + ")");
+      if (fused) throw;
+      folder.log("metric " + name + ": no matrix written (" + e.what() + ")");
+      continue;
     }
+    if (name == fuse.boundary)
+      for (const auto& [i, j] : filled)
+        folder.log("pair " + ids[static_cast<size_t>(i)] + " -> " + ids[static_cast<size_t>(j)] +
+                   " failed; its entries use the reverse direction");
+    write(name + "_directed", dir);
+    symmetric[name] = analysis::symmetrise(dir);
+    write(name, symmetric[name]);
   }
+  const Eigen::MatrixXd boundary_n = analysis::robust_normalise(symmetric.at(fuse.boundary));
+  const Eigen::MatrixXd interior_n = analysis::robust_normalise(symmetric.at(fuse.interior));
+  write(fuse.boundary + "_normalised", boundary_n);
+  write(fuse.interior + "_normalised", interior_n);
 
   const std::vector<int> labels = analysis::encode_labels(label_strings);
   std::vector<std::string> label_names;
@@ -150,7 +135,7 @@ void finish_analysis(const std::vector<Specimen>& specimens, const std::vector<P
   analysis::BetaSweepOptions sweep_options;
   sweep_options.steps = loaded.config.analysis.beta_steps;
   const analysis::BetaSweepResult sweep =
-      analysis::beta_sweep(fda_n, qc_n, *pipeline.clusterer, labels, sweep_options);
+      analysis::beta_sweep(boundary_n, interior_n, *pipeline.clusterer, labels, sweep_options);
   analysis::write_beta_sweep_csv(sweep, folder.file("beta_sweep.csv"));
   write("d_combined_best_beta", sweep.best_dissimilarity);
   const auto& best = sweep.rows[static_cast<size_t>(sweep.best)];
@@ -177,8 +162,8 @@ void finish_analysis(const std::vector<Specimen>& specimens, const std::vector<P
   const bool several_groups = label_names.size() > 1;
   if (several_groups) {
     add_perm("d_combined_best_beta", sweep.best_beta, sweep.best_dissimilarity);
-    add_perm("d_fda_normalised", 1.0, fda_n);
-    add_perm("d_qc_normalised", 0.0, qc_n);
+    add_perm(fuse.boundary + "_normalised", 1.0, boundary_n);
+    add_perm(fuse.interior + "_normalised", 0.0, interior_n);
     write_file_atomic(folder.file("permanova.csv"), perm.str());
   }
 
@@ -252,7 +237,7 @@ void merge_shards(const std::vector<std::filesystem::path>& shard_folders,
     const auto journal = dir / "pairs.journal.jsonl";
     if (!std::filesystem::exists(journal))
       throw InputError(journal.string() + ": no journal in this shard folder");
-    for (const auto& r : read_journal(journal)) {
+    for (const auto& r : read_journal(journal, pipeline.metric_names())) {
       if (r.i < 0 || r.i >= n || r.j < 0 || r.j >= n)
         throw InputError(journal.string() + ": pair outside the dataset");
       by_pair.emplace(std::make_pair(r.i, r.j), r);

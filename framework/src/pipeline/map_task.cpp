@@ -10,6 +10,7 @@
 #include "fdaqc/config/yaml_fields.h"
 #include "fdaqc/core/atomic_file.h"
 #include "fdaqc/core/errors.h"
+#include "fdaqc/core/record_io.h"
 #include "fdaqc/core/stopwatch.h"
 #include "fdaqc/io/dataset.h"
 #include "fdaqc/mesh/openmesh_adapter.h"
@@ -70,14 +71,15 @@ MapTaskSummary map_specimens(const LoadedConfig& loaded, const ResolvedPipeline&
   MapTaskSummary s;
   s.source = a.id;
   s.target = b.id;
-  s.d_fda = m.registration.distance;
-  s.d_qc = m.map.mean_abs_mu;
+  const PairOutcome outcome{*sa.specimen, *sb.specimen, sa.mesh.mesh, m.registration, m.map};
+  s.metrics = evaluate_metrics(pipeline, outcome, s.error);
   s.max_abs_mu = m.map.max_abs_mu;
   s.flipped_faces = m.map.flipped_faces;
   s.bijective = m.map.bijective();
   s.iterations = m.map.iterations;
   s.branch = m.map.branch;
   s.status = to_string(m.map.status);
+  s.fallback = m.map.status == Status::kFallback;
   s.landmarks = static_cast<int>(m.map.landmark_residuals.size());
   if (s.landmarks > 0) {
     s.landmark_residual_max = m.map.landmark_residuals.maxCoeff();
@@ -86,6 +88,8 @@ MapTaskSummary map_specimens(const LoadedConfig& loaded, const ResolvedPipeline&
   s.n_vertices = static_cast<int>(sa.mesh.mesh.n_vertices());
   s.n_faces = static_cast<int>(sa.mesh.mesh.n_faces());
   s.min_angle_deg = sa.mesh.quality.min_angle_deg;
+  s.mesh_source_ms = sa.mesh_ms;
+  s.mesh_target_ms = sb.mesh_ms;
   s.mesh_ms = sa.mesh_ms + sb.mesh_ms;
   s.registration_ms = m.timings.registration_ms;
   s.lbs_prepare_ms = prepare_ms;
@@ -133,34 +137,12 @@ MapTaskSummary map_specimens(const LoadedConfig& loaded, const ResolvedPipeline&
                      a.id + " -> " + b.id + " (FDA-QC map)", folder.file("figures/map"));
   }
 
-  nlohmann::json j;
-  j["source"] = s.source;
-  j["target"] = s.target;
-  j["d_fda"] = s.d_fda;
-  j["d_qc"] = s.d_qc;
-  j["max_abs_mu"] = s.max_abs_mu;
-  j["flipped_faces"] = s.flipped_faces;
-  j["bijective"] = s.bijective;
-  j["iterations"] = s.iterations;
-  j["branch"] = s.branch;
-  j["fallback"] = m.map.status == Status::kFallback;
-  j["status"] = s.status;
-  j["landmarks"] = s.landmarks;
-  j["landmark_residual_max"] = s.landmark_residual_max;
-  j["landmark_residual_mean"] = s.landmark_residual_mean;
-  j["n_vertices"] = s.n_vertices;
-  j["n_faces"] = s.n_faces;
-  j["min_angle_deg"] = s.min_angle_deg;
-  j["time_ms"] = {{"mesh_source", sa.mesh_ms},
-                  {"mesh_target", sb.mesh_ms},
-                  {"registration", s.registration_ms},
-                  {"lbs_prepare", s.lbs_prepare_ms},
-                  {"map", s.map_ms}};
+  const nlohmann::json j = record_to_json(s);
   write_file_atomic(folder.file("summary.json"), j.dump(2) + "\n");
-  folder.log("map " + a.id + " -> " + b.id + ": d_FDA " + num(s.d_fda) + ", d_QC " + num(s.d_qc) +
-             ", flipped faces " + std::to_string(s.flipped_faces) + " (" + s.branch + "), " +
-             std::to_string(s.iterations) + " iterations, " + std::to_string(s.n_vertices) +
-             " vertices");
+  folder.log("map " + a.id + " -> " + b.id + ": d_FDA " + num(s.metric("d_fda")) + ", d_QC " +
+             num(s.metric("d_qc")) + ", flipped faces " + std::to_string(s.flipped_faces) + " (" +
+             s.branch + "), " + std::to_string(s.iterations) + " iterations, " +
+             std::to_string(s.n_vertices) + " vertices");
   return s;
 }
 

@@ -15,6 +15,7 @@
 
 #include "fdaqc/core/atomic_file.h"
 #include "fdaqc/core/errors.h"
+#include "fdaqc/core/record_io.h"
 #include "fdaqc/core/stopwatch.h"
 #include "fdaqc/pipeline/progress.h"
 #include "fdaqc/pipeline/run_folder.h"
@@ -40,63 +41,25 @@ Shard Shard::parse(const std::string& text) {
   return s;
 }
 
-std::string journal_line(const PairRecord& r) {
-  nlohmann::json j;
-  j["i"] = r.i;
-  j["j"] = r.j;
-  j["ok"] = r.ok;
-  j["d_fda"] = r.d_fda;
-  j["d_qc"] = r.d_qc;
-  nlohmann::json metrics = nlohmann::json::array();
-  for (double m : r.metrics)
-    metrics.push_back(std::isfinite(m) ? nlohmann::json(m) : nlohmann::json());
-  j["metrics"] = metrics;
-  j["flipped_faces"] = r.flipped_faces;
-  j["iterations"] = r.iterations;
-  j["landmark_residual_max"] = r.landmark_residual_max;
-  j["status"] = r.status;
-  j["branch"] = r.branch;
-  j["error"] = r.error;
-  j["ms"] = r.ms;
-  return j.dump();
-}
+std::string journal_line(const PairRecord& r) { return record_to_json(r).dump(); }
 
-std::vector<PairRecord> read_journal(const std::filesystem::path& journal) {
+std::vector<PairRecord> read_journal(const std::filesystem::path& journal,
+                                     const std::vector<std::string>& metric_names) {
   std::vector<PairRecord> out;
   std::ifstream in(journal);
   if (!in) return out;
   std::string line;
-  int line_no = 0;
   std::vector<std::string> lines;
   while (std::getline(in, line)) lines.push_back(line);
-  for (const auto& l : lines) {
-    ++line_no;
-    if (l.empty()) continue;
-    nlohmann::json j;
+  for (size_t k = 0; k < lines.size(); ++k) {
+    if (lines[k].empty()) continue;
     try {
-      j = nlohmann::json::parse(l);
-      PairRecord r;
-      r.i = j.at("i");
-      r.j = j.at("j");
-      r.ok = j.at("ok");
-      r.d_fda = j.at("d_fda");
-      r.d_qc = j.at("d_qc");
-      for (const auto& m : j.at("metrics"))
-        r.metrics.push_back(m.is_null() ? std::numeric_limits<double>::quiet_NaN()
-                                        : m.get<double>());
-      r.flipped_faces = j.at("flipped_faces");
-      r.iterations = j.at("iterations");
-      r.landmark_residual_max = j.at("landmark_residual_max");
-      r.status = j.at("status");
-      r.branch = j.at("branch");
-      r.error = j.at("error");
-      r.ms = j.at("ms");
-      out.push_back(r);
+      out.push_back(record_from_json<PairRecord>(nlohmann::json::parse(lines[k]), metric_names));
     } catch (const std::exception& e) {
       // A run killed while writing leaves at most one partial line, the last one.
-      if (line_no == static_cast<int>(lines.size())) break;
-      throw IOError(journal.string() + ":" + std::to_string(line_no) +
-                    ": malformed journal line (" + e.what() + ")");
+      if (k + 1 == lines.size()) break;
+      throw IOError(journal.string() + ":" + std::to_string(k + 1) + ": malformed journal line (" +
+                    e.what() + ")");
     }
   }
   return out;
@@ -142,7 +105,7 @@ PairwiseResult run_pairwise(const std::vector<Specimen>& specimens,
   std::set<std::pair<int, int>> done;
   std::vector<PairRecord> records;
   if (options.resume && !options.journal.empty()) {
-    for (const auto& r : read_journal(options.journal)) {
+    for (const auto& r : read_journal(options.journal, pipeline.metric_names())) {
       if (r.i < 0 || r.i >= n || r.j < 0 || r.j >= n)
         throw IOError(options.journal.string() + ": pair (" + std::to_string(r.i) + ", " +
                       std::to_string(r.j) + ") does not belong to this dataset");
@@ -192,37 +155,27 @@ PairwiseResult run_pairwise(const std::vector<Specimen>& specimens,
       PairRecord r;
       r.i = i;
       r.j = j;
+      r.source = source.specimen->id;
+      r.target = specimens[static_cast<size_t>(j)].id;
       const auto start = std::chrono::steady_clock::now();
       try {
         const PairMapping m = map_pair(source, shapes[static_cast<size_t>(j)], *pipeline.registrar,
                                        *pipeline.overlap_corrector, systems);
         const PairOutcome outcome{*source.specimen, *shapes[static_cast<size_t>(j)].specimen,
                                   source.mesh.mesh, m.registration, m.map};
-        r.d_fda = m.registration.distance;
-        r.d_qc = m.map.mean_abs_mu;
-        // A metric that cannot be evaluated (e.g. a Teichmüller distance of a map with a
-        // flipped face) leaves the pair's d_FDA and d_QC valid: it is recorded as missing.
-        for (const auto& [name, metric] : pipeline.metrics) {
-          try {
-            r.metrics.push_back(metric->evaluate(outcome));
-          } catch (const Error& e) {
-            r.metrics.push_back(std::numeric_limits<double>::quiet_NaN());
-            r.error += (r.error.empty() ? "" : "; ") + std::string(e.what());
-          }
-        }
+        r.metrics = evaluate_metrics(pipeline, outcome, r.error);
         r.flipped_faces = m.map.flipped_faces;
         r.iterations = m.map.iterations;
         r.landmark_residual_max =
             m.map.landmark_residuals.size() ? m.map.landmark_residuals.maxCoeff() : 0.0;
         r.status = to_string(m.map.status);
         r.branch = m.map.branch;
-        r.ok = true;
       } catch (const Error& e) {
-        r.ok = false;
+        r.metrics = missing_metrics(pipeline);
         r.status = "error";
         r.error = e.what();
       }
-      r.ms = ms_since(start);
+      r.ms = std::round(ms_since(start) * 1000.0) / 1000.0;
       {
         std::lock_guard<std::mutex> lock(journal_mutex);
         if (journal.is_open()) {
@@ -230,7 +183,7 @@ PairwiseResult run_pairwise(const std::vector<Specimen>& specimens,
           journal.flush();
         }
         records.push_back(r);
-        if (!r.ok && folder)
+        if (!r.ok() && folder)
           folder->log("pair " + source.specimen->id + " -> " +
                       specimens[static_cast<size_t>(j)].id + " failed: " + r.error);
       }
@@ -240,22 +193,19 @@ PairwiseResult run_pairwise(const std::vector<Specimen>& specimens,
   std::sort(records.begin(), records.end(), [](const PairRecord& a, const PairRecord& b) {
     return std::tie(a.i, a.j) < std::tie(b.i, b.j);
   });
-  for (const auto& r : records) result.failed += r.ok ? 0 : 1;
+  for (const auto& r : records) result.failed += r.ok() ? 0 : 1;
   result.records = std::move(records);
   return result;
 }
 
-namespace {
-
-template <class Get>
-Eigen::MatrixXd directed(const std::vector<PairRecord>& records, int n, Get get,
-                         std::vector<std::pair<int, int>>* filled) {
+Eigen::MatrixXd directed_matrix(const std::vector<PairRecord>& records, int n,
+                                const std::string& name, std::vector<std::pair<int, int>>* filled) {
   Eigen::MatrixXd m = Eigen::MatrixXd::Zero(n, n);
   Eigen::Matrix<bool, Eigen::Dynamic, Eigen::Dynamic> have =
       Eigen::Matrix<bool, Eigen::Dynamic, Eigen::Dynamic>::Constant(n, n, false);
   for (const auto& r : records) {
-    if (!r.ok) continue;
-    const double value = get(r);
+    if (!r.ok()) continue;
+    const double value = r.metric(name);
     if (!std::isfinite(value)) continue;  // a metric recorded as missing
     m(r.i, r.j) = value;
     have(r.i, r.j) = true;
@@ -264,28 +214,12 @@ Eigen::MatrixXd directed(const std::vector<PairRecord>& records, int n, Get get,
     for (int j = 0; j < n; ++j) {
       if (i == j || have(i, j)) continue;
       if (!have(j, i))
-        throw SolverError("pair " + std::to_string(i) + " <-> " + std::to_string(j) +
-                          ": no successful map in either direction");
+        throw SolverError(name + ": pair " + std::to_string(i) + " <-> " + std::to_string(j) +
+                          ": no value in either direction");
       m(i, j) = m(j, i);
       if (filled) filled->push_back({i, j});
     }
   return m;
-}
-
-}  // namespace
-
-Eigen::MatrixXd directed_matrix(const std::vector<PairRecord>& records, int n,
-                                double PairRecord::*field,
-                                std::vector<std::pair<int, int>>* filled) {
-  return directed(
-      records, n, [field](const PairRecord& r) { return r.*field; }, filled);
-}
-
-Eigen::MatrixXd directed_metric_matrix(const std::vector<PairRecord>& records, int n,
-                                       size_t metric_index) {
-  return directed(
-      records, n, [metric_index](const PairRecord& r) { return r.metrics.at(metric_index); },
-      nullptr);
 }
 
 }  // namespace fdaqc

@@ -56,4 +56,6 @@ BeltramiStats beltrami_stats(const BeltramiField& mu) {
   return s;
 }
 
+double d_qc(const BeltramiField& mu) { return beltrami_stats(mu).mean_abs; }
+
 }  // namespace fdaqc

@@ -42,13 +42,27 @@ struct InspectOptions {
   }
 };
 
-/// Options of the `analyze` task (paper §3.3, SPEC §7).
+/// Which two metric matrices form the combined dissimilarity D(β) = β·Ã + (1−β)·B̃ of the
+/// paper (§3.3, eq. combined; docs/analysis.md): any two metrics of the run, by name.
+struct FuseOptions {
+  std::string boundary = "d_fda";  ///< Ã, the β = 1 term (the paper: d_FDA)
+  std::string interior = "d_qc";   ///< B̃, the β = 0 term (the paper: d_QC)
+  template <class V>
+  void visit(V& v) {
+    v.field("boundary", boundary, "metric of the β = 1 term of D(β)");
+    v.field("interior", interior, "metric of the β = 0 term of D(β)");
+  }
+};
+
+/// Options of the `analyze` task (paper §3.3).
 struct AnalysisOptions {
   int beta_steps = 100;    ///< β = k / beta_steps, k = 0..beta_steps
   int permutations = 999;  ///< PERMANOVA label permutations (0 = no test)
   bool figures = true;     ///< β-sweep and MDS figures
+  FuseOptions fuse;        ///< the two metrics that D(β) combines
   template <class V>
   void visit(V& v) {
+    v.field("fuse", fuse, "the two metrics combined into D(beta) (any metric names of the run)");
     v.field("beta_steps", beta_steps, "β grid: k / beta_steps for k = 0..beta_steps",
             config::Range{1, 100000});
     v.field("permutations", permutations, "PERMANOVA permutations (0 = no test)",

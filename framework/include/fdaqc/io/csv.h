@@ -6,6 +6,8 @@
 #include <string_view>
 #include <vector>
 
+#include "fdaqc/core/record_io.h"
+
 namespace fdaqc::io {
 
 /// One data row of a delimited file.
@@ -66,6 +68,30 @@ int find_column(const CsvTable& table, const std::vector<std::string>& names);
 
 /// A field for writing: quoted (with "" escapes) if it holds a comma, quote, tab or newline.
 std::string csv_field(std::string_view text);
+
+/// A CSV table of result records (fdaqc/core/record.h): a header of the first record's field
+/// names, then one row per record with record_cells() quoted by csv_field. Every record must
+/// have the same fields (the same metrics). "" for no record.
+template <class R>
+std::string records_csv(const std::vector<R>& records) {
+  std::string out;
+  if (records.empty()) return out;
+  const auto fields = record_fields(records.front());
+  for (size_t k = 0; k < fields.size(); ++k) {
+    if (k) out += ',';
+    out += fields[k].name;
+  }
+  out += '\n';
+  for (const auto& r : records) {
+    const auto cells = record_cells(r);
+    for (size_t k = 0; k < cells.size(); ++k) {
+      if (k) out += ',';
+      out += csv_field(cells[k].second);
+    }
+    out += '\n';
+  }
+  return out;
+}
 
 /// Common spellings of a specimen id column, most specific first:
 /// id, specimen, specimen_id, shape_name, name, file, image, shape_id.

@@ -38,10 +38,12 @@ void write_growth_maps_figure(const TriMesh& mesh, const MorphResult& morph,
                               int max_columns = 8);
 
 /// Writes every file of one morph (list above) under `prefix` ("" or "pairs/0_a_b/") and
-/// returns the summary that summary.json holds.
+/// returns the summary that summary.json holds (MorphSummary with its frames and transitions,
+/// fdaqc/morph/morph_records.h); the map's metrics are those of `pipeline`.
 nlohmann::json write_morph_outputs(RunFolder& folder, const std::string& prefix,
                                    const PreparedShape& source, const PreparedShape& target,
-                                   const PairMorph& morph, bool figures);
+                                   const PairMorph& morph, const ResolvedPipeline& pipeline,
+                                   bool figures);
 
 /// The `morph` task: morph.source → morph.target, or each consecutive pair of morph.series,
 /// specimens taken from dataset.manifest. A series writes each pair under

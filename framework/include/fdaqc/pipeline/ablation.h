@@ -35,13 +35,14 @@ struct AblationAxis {
 
 /// A parsed, checked ablation config.
 struct AblationConfig {
-  std::string file;                  ///< the ablation config as given (messages)
-  std::string base;                  ///< absolute path of the base run config
-  std::string task;                  ///< task of the base: map | analyze
-  std::vector<std::string> set;      ///< overrides applied to every variant before the grid
-  std::vector<AblationAxis> axes;    ///< at least one
-  std::vector<std::string> metrics;  ///< table columns after the axes and status
-  std::string plot_metric;           ///< numeric metric drawn next to the time
+  std::string file;                       ///< the ablation config as given (messages)
+  std::string base;                       ///< absolute path of the base run config
+  std::string task;                       ///< task of the base: map | analyze
+  std::vector<std::string> set;           ///< overrides applied to every variant before the grid
+  std::vector<AblationAxis> axes;         ///< at least one
+  std::vector<std::string> metrics;       ///< table columns after the axes and status
+  std::vector<std::string> text_metrics;  ///< the columns of `metrics` that are not numbers
+  std::string plot_metric;                ///< numeric metric drawn next to the time
 
   /// The config with every default filled in (ablation.resolved.yaml).
   YAML::Node resolved() const;
@@ -55,8 +56,12 @@ struct AblationVariant {
   std::vector<std::string> overrides;  ///< set, then one assignment per axis
 };
 
-/// Metric names a task can tabulate (first the defaults, in their default order).
-const std::vector<std::string>& ablation_metric_names(const std::string& task);
+/// Column names a task can tabulate: for a map base every field of the map record
+/// (MapTaskSummary, with the run's metrics `metric_names`) and `map_status`; for an analyze base
+/// the scores, sweep, PERMANOVA and pair statistics and mean_<metric> for every metric.
+/// Throws ConfigError for another task.
+std::vector<std::string> ablation_metric_names(const std::string& task,
+                                               const std::vector<std::string>& metric_names);
 /// The default columns of a task.
 std::vector<std::string> default_ablation_metrics(const std::string& task);
 

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "fdaqc/config/run_config.h"
+#include "fdaqc/core/record.h"
 #include "fdaqc/core/specimen.h"
 #include "fdaqc/pipeline/resolve.h"
 #include "fdaqc/pipeline/run_folder.h"
@@ -12,16 +13,18 @@
 namespace fdaqc {
 
 /// What one map gave: the quality measures and times an experiment or an ablation tabulates.
+/// A result record (fdaqc/core/record.h): summary.json, `fdaqc map --json` and the ablation
+/// columns of a map base all follow fields() below.
 struct MapTaskSummary {
   std::string source;  ///< specimen ids
   std::string target;
-  double d_fda = 0.0;       ///< elastic boundary distance (rad)
-  double d_qc = 0.0;        ///< mean |μ| over the source faces
+  MetricValues metrics;     ///< d_fda, d_qc, then the configured metric plugins (NaN = missing)
   double max_abs_mu = 0.0;  ///< over faces with finite μ
   int flipped_faces = 0;    ///< faces with |μ| ≥ 1 in the final map
   bool bijective = false;   ///< no flipped face and the boundary mapped in order
   int iterations = 0;       ///< overlap-corrector iterations after the first solve
   std::string branch;       ///< corrector branch (no_overlap, corrected, fallback_..., ...)
+  bool fallback = false;    ///< the soft-landmark fallback solve ended the correction
   std::string status;       ///< map status (success, fallback, no_convergence, ...)
   int landmarks = 0;        ///< interior landmarks used as constraints
   double landmark_residual_max = 0.0;   ///< target units; 0 without landmarks
@@ -29,10 +32,53 @@ struct MapTaskSummary {
   int n_vertices = 0;                   ///< source mesh
   int n_faces = 0;
   double min_angle_deg = 0.0;
+  double mesh_source_ms = 0.0;   ///< meshing of the source
+  double mesh_target_ms = 0.0;   ///< meshing of the target
   double mesh_ms = 0.0;          ///< meshing of source + target
   double registration_ms = 0.0;  ///< boundary registration
   double lbs_prepare_ms = 0.0;   ///< LBS systems of the source
   double map_ms = 0.0;           ///< LBS solve(s) + overlap correction
+  std::string error;             ///< metrics that could not be evaluated, "; "-separated
+
+  /// Metric `name` of this map (NaN if missing or absent).
+  double metric(const std::string& name) const { return metric_value(metrics, name); }
+
+  template <class V>
+  void visit(V& v) {
+    fields(*this, v);
+  }
+  template <class V>
+  void visit(V& v) const {
+    fields(*this, v);
+  }
+
+ private:
+  template <class Self, class V>
+  static void fields(Self& s, V& v) {
+    v.field("source", s.source, "source specimen id");
+    v.field("target", s.target, "target specimen id");
+    v.metrics(s.metrics);
+    v.field("max_abs_mu", s.max_abs_mu, "largest finite |mu|");
+    v.field("flipped_faces", s.flipped_faces, "faces with |mu| >= 1 in the final map");
+    v.field("bijective", s.bijective, "no flipped face and the boundary mapped in order");
+    v.field("iterations", s.iterations, "overlap-corrector iterations");
+    v.field("branch", s.branch, "overlap-corrector branch");
+    v.field("fallback", s.fallback, "the soft-landmark fallback ended the correction");
+    v.field("status", s.status, "map status");
+    v.field("landmarks", s.landmarks, "interior landmarks used as constraints");
+    v.field("landmark_residual_max", s.landmark_residual_max, "largest landmark residual");
+    v.field("landmark_residual_mean", s.landmark_residual_mean, "mean landmark residual");
+    v.field("n_vertices", s.n_vertices, "vertices of the source mesh");
+    v.field("n_faces", s.n_faces, "faces of the source mesh");
+    v.field("min_angle_deg", s.min_angle_deg, "smallest angle of the source mesh");
+    v.field("mesh_source_ms", s.mesh_source_ms, "meshing of the source (ms)");
+    v.field("mesh_target_ms", s.mesh_target_ms, "meshing of the target (ms)");
+    v.field("mesh_ms", s.mesh_ms, "meshing of source + target (ms)");
+    v.field("registration_ms", s.registration_ms, "boundary registration (ms)");
+    v.field("lbs_prepare_ms", s.lbs_prepare_ms, "LBS systems of the source (ms)");
+    v.field("map_ms", s.map_ms, "LBS solves + overlap correction (ms)");
+    v.field("error", s.error, "metrics that could not be evaluated");
+  }
 };
 
 /// The specimen spec (for io::load_specimen) a `map.source` / `map.target` reference names:

@@ -10,6 +10,7 @@
 
 #include <Eigen/Core>
 
+#include "fdaqc/core/record.h"
 #include "fdaqc/core/specimen.h"
 #include "fdaqc/pipeline/map_pair.h"
 #include "fdaqc/pipeline/resolve.h"
@@ -19,21 +20,53 @@ namespace fdaqc {
 class ProgressReporter;
 class RunFolder;
 
-/// One ordered pair's outcome, one journal line.
+/// One ordered pair's outcome: one journal line, one row of pairs.csv. Its fields are declared
+/// once (fields() below) and every writer and reader follows that list (fdaqc/core/record.h).
 struct PairRecord {
-  int i = 0;  ///< source index (0-based, manifest order)
-  int j = 0;  ///< target index
-  bool ok = false;
-  double d_fda = 0.0;
-  double d_qc = 0.0;
-  std::vector<double> metrics;  ///< one per extra metric plugin, in config order
-  int flipped_faces = 0;
-  int iterations = 0;
+  int i = 0;              ///< source index (0-based, manifest order)
+  int j = 0;              ///< target index
+  std::string source;     ///< source specimen id
+  std::string target;     ///< target specimen id
+  MetricValues metrics;   ///< d_fda, d_qc, then the configured metric plugins (NaN = missing)
+  int flipped_faces = 0;  ///< faces with |mu| >= 1 in the final map
+  int iterations = 0;     ///< overlap-corrector iterations
   double landmark_residual_max = 0.0;
   std::string status;  ///< map status (success, fallback, ...) or "error"
   std::string branch;  ///< corrector branch
-  std::string error;   ///< reason when !ok
-  double ms = 0.0;     ///< registration + map time
+  double ms = 0.0;     ///< registration + map time, rounded to microseconds
+  std::string error;   ///< reason when the pair failed, or the metrics that could not be evaluated
+
+  /// The pair was mapped (its metrics may still be missing individually).
+  bool ok() const { return status != "error"; }
+  /// Metric `name` of this pair (NaN if missing or absent).
+  double metric(const std::string& name) const { return metric_value(metrics, name); }
+
+  template <class V>
+  void visit(V& v) {
+    fields(*this, v);
+  }
+  template <class V>
+  void visit(V& v) const {
+    fields(*this, v);
+  }
+
+ private:
+  template <class Self, class V>
+  static void fields(Self& r, V& v) {
+    v.field("i", r.i, "source index (0-based, manifest order)");
+    v.field("j", r.j, "target index (0-based)");
+    v.field("source", r.source, "source specimen id");
+    v.field("target", r.target, "target specimen id");
+    v.metrics(r.metrics);
+    v.field("flipped_faces", r.flipped_faces, "faces with |mu| >= 1 in the final map");
+    v.field("iterations", r.iterations, "overlap-corrector iterations");
+    v.field("landmark_residual_max", r.landmark_residual_max,
+            "largest landmark residual (target units)");
+    v.field("status", r.status, "map status, or error");
+    v.field("branch", r.branch, "overlap-corrector branch");
+    v.field("ms", r.ms, "registration + map time (ms)");
+    v.field("error", r.error, "why the pair or one of its metrics failed");
+  }
 };
 
 /// "k/n": this process does the sources i with i mod n == k.
@@ -67,19 +100,19 @@ PairwiseResult run_pairwise(const std::vector<Specimen>& specimens,
                             const ResolvedPipeline& pipeline, const PairwiseOptions& options,
                             ProgressReporter* progress, RunFolder* folder);
 
-/// Reads a journal (a truncated last line from a killed run is ignored). Throws IOError naming
-/// the file and line for any other malformed line.
-std::vector<PairRecord> read_journal(const std::filesystem::path& journal);
+/// Reads a journal written with the metrics `metric_names` (a truncated last line from a killed
+/// run is ignored). Throws IOError naming the file and line for any other malformed line,
+/// including a line that lacks one of the metrics (a journal of another configuration).
+std::vector<PairRecord> read_journal(const std::filesystem::path& journal,
+                                     const std::vector<std::string>& metric_names);
 /// One JSON line for a record (full double precision, so a resumed run is byte-identical).
 std::string journal_line(const PairRecord& record);
 
-/// Directed #n by n matrix of a record field (diagonal 0). Failed pairs take the value of the
-/// reverse direction if that one succeeded (and are listed in `filled`); throws SolverError
-/// naming the pair if neither direction succeeded or a pair is absent.
+/// Directed #n by n matrix of metric `name` (diagonal 0). Pairs that failed or whose value is
+/// missing take the value of the reverse direction if that one has it (and are listed in
+/// `filled`); throws SolverError naming the metric and the pair if neither direction has it.
 Eigen::MatrixXd directed_matrix(const std::vector<PairRecord>& records, int n,
-                                double PairRecord::*field,
+                                const std::string& name,
                                 std::vector<std::pair<int, int>>* filled = nullptr);
-Eigen::MatrixXd directed_metric_matrix(const std::vector<PairRecord>& records, int n,
-                                       size_t metric_index);
 
 }  // namespace fdaqc

@@ -23,13 +23,19 @@ void beltrami_coefficient(const FaceGradients& gradients,
                           const Eigen::Matrix<int, Eigen::Dynamic, 3>& faces, const Points2& mapped,
                           BeltramiField& mu);
 
-/// Summary of a μ field: flipped = faces with is_flipped(μ); max_abs over finite μ; mean_abs
-/// counts non-finite μ as |μ| = 1 (SPEC §5).
+/// Summary of a μ field: flipped = faces with is_flipped(μ); max_abs over finite μ; mean_abs is
+/// d_QC (d_qc() below).
 struct BeltramiStats {
   int flipped = 0;
   double max_abs = 0.0;
   double mean_abs = 0.0;
 };
 BeltramiStats beltrami_stats(const BeltramiField& mu);
+
+/// The interior distance of a map, d_QC = (1/|F|) Σ_T |μ(T)| over the faces of the source mesh
+/// (paper §3.3, eq. dqc_bee; docs/method.md). The one definition used by the pairwise engine,
+/// the map task and the `d_qc` metric plugin: a flipped face (|μ| ≥ 1) counts with its own |μ|,
+/// a degenerate image (non-finite μ) counts as |μ| = 1, like a flip. 0 for an empty field.
+double d_qc(const BeltramiField& mu);
 
 }  // namespace fdaqc

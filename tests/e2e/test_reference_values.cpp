@@ -1,0 +1,95 @@
+// Structural changes must not change results: the pairwise engine, the map task and the overlap
+// correctors are compared with outputs stored before the result records and the corrector
+// strategies existed (tests/data/reference/README.md). Byte-for-byte where the output is text
+// written in shortest round-trip form, exact doubles otherwise.
+#include <catch2/catch.hpp>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "test_support.h"
+
+namespace {
+
+std::string slurp(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// The first `columns` comma-separated fields of every line (ids hold no comma here).
+std::string leading_columns(const std::string& csv, int columns) {
+  std::istringstream in(csv);
+  std::string line, out;
+  while (std::getline(in, line)) {
+    size_t end = 0;
+    for (int c = 0; c < columns && end != std::string::npos; ++c)
+      end = line.find(',', c == 0 ? 0 : end + 1);
+    out += line.substr(0, end) + "\n";
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("the small MPEG-7 analysis gives the stored matrices and pair table",
+          "[e2e][reference]") {
+  fdaqc::test::TempDir tmp("reference");
+  {
+    std::ofstream m(tmp.path() / "manifest.csv");
+    m << "id,outline,label\n";
+    for (const char* cls : {"Bone", "Heart", "apple"})
+      for (int k = 1; k <= 2; ++k)
+        m << cls << "-" << k << ","
+          << fdaqc::test::source_path("data/mpeg7/images/" + std::string(cls) + "-" +
+                                      std::to_string(k) + ".png")
+                 .string()
+          << "," << cls << "\n";
+    std::ofstream c(tmp.path() / "run.yaml");
+    c << "task: analyze\ndataset: {manifest: " << (tmp.path() / "manifest.csv").string()
+      << ", n_samples: 64}\nmesher: {type: distmesh, params: {}}\n"
+      << "analysis: {permutations: 99, figures: false}\n";
+  }
+  const auto out = tmp.path() / "out";
+  const auto r = fdaqc::test::run_cli("analyze '" + (tmp.path() / "run.yaml").string() +
+                                      "' --threads 2 --out '" + out.string() + "'");
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  const auto ref = fdaqc::test::source_path("tests/data/reference");
+  CHECK(slurp(out / "matrices/d_fda_directed.csv") ==
+        slurp(ref / "mpeg7_small_d_fda_directed.csv"));
+  CHECK(slurp(out / "matrices/d_qc_directed.csv") == slurp(ref / "mpeg7_small_d_qc_directed.csv"));
+  // i, j, source, target, d_fda, d_qc, flipped_faces, iterations, landmark_residual_max, status,
+  // branch: everything but the time and the error text.
+  CHECK(leading_columns(slurp(out / "pairs.csv"), 11) == slurp(ref / "mpeg7_small_pairs.csv"));
+}
+
+TEST_CASE("the leaf and bee wing mapping experiments give the stored summaries",
+          "[e2e][reference]") {
+  struct Expected {
+    const char* config;
+    double d_fda, d_qc, max_abs_mu;
+    int flipped_faces, iterations, n_vertices;
+  };
+  for (const Expected& e :
+       {Expected{"configs/experiments/leaf_mapping_acer.yaml", 0.2698054637167456,
+                 0.11400587882527267, 0.6279411275488944, 0, 0, 631},
+        Expected{"configs/experiments/bee_wing_mapping.yaml", 0.10927677562648314,
+                 0.04417087347264514, 0.4511160087009267, 0, 0, 2027}}) {
+    SECTION(e.config) {
+      fdaqc::test::TempDir tmp("reference_map");
+      const auto r = fdaqc::test::run_cli("run '" + fdaqc::test::source_path(e.config).string() +
+                                          "' --out '" + tmp.path().string() + "/out'");
+      INFO(r.output);
+      REQUIRE(r.exit_code == 0);
+      const auto j = nlohmann::json::parse(slurp(tmp.path() / "out/summary.json"));
+      CHECK(j.at("d_fda").get<double>() == e.d_fda);
+      CHECK(j.at("d_qc").get<double>() == e.d_qc);
+      CHECK(j.at("max_abs_mu").get<double>() == e.max_abs_mu);
+      CHECK(j.at("flipped_faces").get<int>() == e.flipped_faces);
+      CHECK(j.at("iterations").get<int>() == e.iterations);
+      CHECK(j.at("n_vertices").get<int>() == e.n_vertices);
+    }
+  }
+}
