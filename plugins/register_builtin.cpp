@@ -14,6 +14,7 @@
 #include "plugins/beltrami/lbs_cholmod.h"
 #include "plugins/beltrami/lbs_iterative.h"
 // (overlap correctors)
+#include "plugins/overlap/damped_truncation.h"
 #include "plugins/overlap/laplacian_smooth.h"
 #include "plugins/overlap/no_correction.h"
 #include "plugins/overlap/truncate_only.h"
@@ -44,6 +45,7 @@ void register_builtin(Registries& r) {
   r.overlap_correctors.add<TruncateOnly>("truncate_only", "ablation: truncation without smoothing");
   r.overlap_correctors.add<LaplacianSmooth>("laplacian_smooth", "truncate |mu|>=1, Laplacian smoothing of mu (QCLR), soft fallback");
   r.overlap_correctors.add<NoCorrection>("none", "ablation: mu = 0 map, overlaps reported");
+  r.overlap_correctors.add<StrategyCorrector<DampedTruncation>>("damped_truncation", "example: truncate_smooth's step under-relaxed, (1-w) mu_solved + w I(mu)");
   // Metrics (SPEC §7).
   r.metrics.add<DFdaMetric>("d_fda", "elastic SRVF boundary distance of the registration");
   r.metrics.add<DQcMetric>("d_qc", "mean |mu| over the faces of the source mesh");

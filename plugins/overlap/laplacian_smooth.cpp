@@ -1,18 +1,18 @@
 #include "plugins/overlap/laplacian_smooth.h"
 
 #include "fdaqc/config/yaml_fields.h"
-#include "fdaqc/qc/overlap_correction.h"
 
 namespace fdaqc {
 
-LaplacianSmooth::LaplacianSmooth(const Options& options) : options_(options) {
+LaplacianTruncation::LaplacianTruncation(const Options& options) : options_(options) {
   config::validate_options(options_, "laplacian_smooth");
 }
 
-MapResult LaplacianSmooth::correct(const MapConstraints& constraints, LbsSystems& systems) const {
-  CorrectionSettings s = options_.settings("laplacian_smooth");
-  s.laplacian_passes = options_.passes;
-  return correct_overlaps(constraints, systems, s);
+bool LaplacianTruncation::propose(const CorrectionState& state, BeltramiField& next) const {
+  BeltramiField truncated;
+  truncate_beltrami(state.mu, options_.delta, false, truncated);
+  smooth_beltrami_laplacian(state.mesh, truncated, options_.passes, next);
+  return true;
 }
 
 }  // namespace fdaqc

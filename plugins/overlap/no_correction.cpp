@@ -1,17 +1,17 @@
 #include "plugins/overlap/no_correction.h"
 
-#include "fdaqc/qc/overlap_correction.h"
-
 namespace fdaqc {
 
-NoCorrection::NoCorrection(const Options&) {}
+NoUpdate::NoUpdate(const Options&) {}
 
-MapResult NoCorrection::correct(const MapConstraints& constraints, LbsSystems& systems) const {
-  CorrectionSettings s;
-  s.max_iterations = 0;
-  s.soft_fallback = false;
-  s.name = "none";
-  return correct_overlaps(constraints, systems, s);
+CorrectionLoop NoUpdate::loop() const {
+  CorrectionLoop l;
+  l.max_iterations = 0;
+  l.soft_fallback = false;
+  l.name = "none";
+  return l;
 }
+
+bool NoUpdate::propose(const CorrectionState&, BeltramiField&) const { return false; }
 
 }  // namespace fdaqc

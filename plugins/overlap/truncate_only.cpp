@@ -1,16 +1,16 @@
 #include "plugins/overlap/truncate_only.h"
 
 #include "fdaqc/config/yaml_fields.h"
-#include "fdaqc/qc/overlap_correction.h"
 
 namespace fdaqc {
 
-TruncateOnly::TruncateOnly(const Options& options) : options_(options) {
+PlainTruncation::PlainTruncation(const Options& options) : options_(options) {
   config::validate_options(options_, "truncate_only");
 }
 
-MapResult TruncateOnly::correct(const MapConstraints& constraints, LbsSystems& systems) const {
-  return correct_overlaps(constraints, systems, options_.settings("truncate_only"));
+bool PlainTruncation::propose(const CorrectionState& state, BeltramiField& next) const {
+  truncate_beltrami(state.mu, options_.delta, false, next);
+  return true;
 }
 
 }  // namespace fdaqc

@@ -1,19 +1,24 @@
 #pragma once
-// `truncate_only`: ablation of `truncate_smooth` without the mean-|μ| smoothing (SPEC §5).
-#include "fdaqc/interfaces/overlap_corrector.h"
+// `truncate_only`: ablation of `truncate_smooth` without the mean-|μ| smoothing (paper §3.1;
+// docs/qc.md "Overlap correction"): faces with |μ| ≥ 1 get δ·μ/|μ|, the others keep their μ.
+#include "fdaqc/qc/overlap_correction.h"
 #include "plugins/overlap/truncation_options.h"
 
 namespace fdaqc {
 
-class TruncateOnly final : public OverlapCorrector {
+/// μ-update of `truncate_only`: 𝕀(μ) of the measured μ (truncate_beltrami, smooth = false).
+class PlainTruncation final : public CorrectionStrategy {
  public:
   struct Options : TruncationOptions {};
-  explicit TruncateOnly(const Options& options);
-  /// See OverlapCorrector::correct and correct_overlaps() (qc/overlap_correction.h).
-  MapResult correct(const MapConstraints& constraints, LbsSystems& systems) const override;
+  /// Throws ConfigError for options out of range.
+  explicit PlainTruncation(const Options& options);
+  CorrectionLoop loop() const { return options_.loop("truncate_only"); }
+  bool propose(const CorrectionState& state, BeltramiField& next) const override;
 
  private:
   Options options_;
 };
+
+using TruncateOnly = StrategyCorrector<PlainTruncation>;
 
 }  // namespace fdaqc

@@ -1,6 +1,8 @@
 #pragma once
 // Options shared by the truncation correctors (`truncate_smooth`, `laplacian_smooth`,
-// `truncate_only`; SPEC §5): each plugin's Options derives from these and adds its own.
+// `truncate_only`, `damped_truncation`; paper §3.1, docs/qc.md "Overlap correction"): the
+// truncation level of their μ-update and the settings of the shared loop. Each plugin's
+// Options derives from these and adds its own.
 #include <string>
 
 #include "fdaqc/config/fields.h"
@@ -34,17 +36,15 @@ struct TruncationOptions {
             "local untangling sweeps if overlaps remain (0 = off)", config::Range{0, 100000});
   }
 
-  /// The settings of correct_overlaps() for the corrector `name` (smoothing left off).
-  CorrectionSettings settings(const std::string& name) const {
-    CorrectionSettings s;
-    s.delta = delta;
-    s.max_iterations = max_iterations;
-    s.soft_fallback = soft_fallback;
-    s.stall_iterations = stall_iterations;
-    s.untangle_rounds = untangle_rounds;
-    s.smooth = false;
-    s.name = name;
-    return s;
+  /// The settings of the shared loop (correct_overlaps) for the corrector `name`.
+  CorrectionLoop loop(const std::string& name) const {
+    CorrectionLoop l;
+    l.max_iterations = max_iterations;
+    l.soft_fallback = soft_fallback;
+    l.stall_iterations = stall_iterations;
+    l.untangle_rounds = untangle_rounds;
+    l.name = name;
+    return l;
   }
 };
 

@@ -1,12 +1,17 @@
-// Conformance suite for overlap correctors (SPEC §5): every registered corrector runs a problem
-// whose first (harmonic) map folds; it must end with 0 flipped faces, or report the soft-landmark
-// fallback with its residuals, or (`none`) report the honest flipped count. A corrector that
-// untangles must keep every constraint exactly.
+// Conformance suite for overlap correctors (paper §3.1, overlap correction; docs/qc.md):
+// every registered corrector runs a problem whose first (harmonic) map folds; it must end with
+// 0 flipped faces, or report the soft-landmark fallback with its residuals, or (`none`) report
+// the honest flipped count. A corrector that untangles must keep every constraint exactly.
+// Every corrector's μ-update (OverlapCorrector::strategy) must keep the contract of
+// interfaces/correction_strategy.h.
 #include <catch2/catch.hpp>
+
+#include <limits>
 
 #include "fdaqc/core/errors.h"
 #include "fdaqc/mesh/primitives.h"
 #include "fdaqc/qc/beltrami.h"
+#include "fdaqc/qc/overlap_correction.h"
 #include "plugins/register_builtin.h"
 
 using namespace fdaqc;
@@ -134,4 +139,44 @@ TEST_CASE("a mapped boundary out of order is reported", "[overlap]") {
   const MapResult r = reg.overlap_correctors.create("none")->correct(p.constraints, systems);
   CHECK(!r.boundary_in_order);
   CHECK(!r.bijective());
+}
+
+TEST_CASE("every corrector's mu-update keeps the strategy contract", "[overlap]") {
+  const Registries& reg = builtin_registries();
+  const Problem p = folding_problem(8);
+  const Eigen::Index nf = p.mesh.n_faces();
+  auto solver = reg.beltrami_solvers.create("lbs_cholmod");
+  LbsSystems systems(p.mesh, *solver, p.constraints.boundary_vertices,
+                     p.constraints.landmark_vertices);
+  MapResult harmonic;  // the μ = 0 map, which folds
+  const BeltramiField zero = BeltramiField::Zero(nf);
+  REQUIRE(systems.hard().solve(zero, stacked_targets(p.constraints), harmonic.mapped) ==
+          Status::kSuccess);
+  summarize_map(p.constraints, systems, harmonic);
+  REQUIRE(harmonic.flipped_faces > 0);
+  // The same map with one degenerate face (a measured μ can be non-finite) and a μ of an
+  // earlier solve with |μ| < 1 everywhere.
+  BeltramiField degenerate = harmonic.mu;
+  degenerate[0] = Complex(std::numeric_limits<double>::infinity(), 0.0);
+  const BeltramiField earlier = BeltramiField::Constant(nf, Complex(0.3, 0.4));
+  for (const std::string& name : reg.overlap_correctors.names()) {
+    DYNAMIC_SECTION(name) {
+      auto corrector = reg.overlap_correctors.create(name);
+      const CorrectionStrategy* strategy = corrector->strategy();
+      if (!strategy) continue;  // a corrector with a loop of its own
+      for (const bool fallback : {false, true})
+        for (const BeltramiField* mu : {&harmonic.mu, &degenerate}) {
+          const CorrectionState s{p.mesh, harmonic.mapped, *mu, earlier, harmonic.flipped_faces,
+                                  2,      fallback};
+          BeltramiField first, second;
+          const bool proposed = strategy->propose(s, first);
+          CHECK(strategy->propose(s, second) == proposed);  // no state between calls
+          if (!proposed) continue;
+          REQUIRE(first.size() == nf);
+          CHECK(first.allFinite());
+          CHECK(first.cwiseAbs().maxCoeff() < 1.0);
+          CHECK(first == second);
+        }
+    }
+  }
 }

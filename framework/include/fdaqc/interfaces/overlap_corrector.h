@@ -1,18 +1,22 @@
 #pragma once
-// Interface of the overlap correctors (SPEC §5). Plugins: truncate_smooth (the paper),
-// truncate_only, none (plugins/overlap/).
+// Interface of the overlap correctors (paper §3.1, overlap correction; docs/qc.md). Plugins in
+// plugins/overlap/: truncate_smooth (the paper), truncate_only, laplacian_smooth,
+// damped_truncation, none. Each is a μ-update (interfaces/correction_strategy.h) run by the
+// shared loop of qc/overlap_correction.h (StrategyCorrector); docs/extending.md shows a new one.
+#include <memory>
 #include <vector>
 
 #include "fdaqc/core/map_result.h"
 #include "fdaqc/core/tri_mesh.h"
 #include "fdaqc/interfaces/beltrami_solver.h"
+#include "fdaqc/interfaces/correction_strategy.h"
 #include "fdaqc/mesh/geometry.h"
 
 namespace fdaqc {
 
 /// Dirichlet data of one map: boundary vertices → target boundary points, interior landmark
 /// vertices → target landmarks (hard constraints). Targets are in the target shape's own units
-/// (SPEC §1). boundary_vertices is normally source mesh.boundary_loop (in order) and
+/// (no normalisation). boundary_vertices is normally source mesh.boundary_loop (in order) and
 /// boundary_targets[i] the registered target point g(t_i) of sample i; landmark_vertices is
 /// mesh.landmark_vertices and landmark_targets the target landmarks in the same order.
 struct MapConstraints {
@@ -61,7 +65,12 @@ class OverlapCorrector {
   virtual ~OverlapCorrector() = default;
   /// Computes the map: first the μ = 0 solve with all constraints, then the corrector's
   /// iterations. The systems must belong to `constraints`' vertex sets. const, thread-safe.
+  /// Correctors built on StrategyCorrector (qc/overlap_correction.h) implement it once, with
+  /// the shared loop correct_overlaps(). Throws InputError on mismatched constraints.
   virtual MapResult correct(const MapConstraints& constraints, LbsSystems& systems) const = 0;
+  /// The μ-update correct() runs, or nullptr for a corrector with a loop of its own. The
+  /// conformance suite checks the contract of CorrectionStrategy on every one it gets.
+  virtual const CorrectionStrategy* strategy() const { return nullptr; }
 };
 
 }  // namespace fdaqc

@@ -1,0 +1,228 @@
+// Local untangling of the faces a correction loop leaves flipped (docs/qc.md,
+// "laplacian_smooth: smooth μ, then untangle what is left").
+#include "fdaqc/qc/untangle.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <Eigen/LU>
+
+#include "fdaqc/core/errors.h"
+#include "fdaqc/mesh/geometry.h"
+
+namespace fdaqc {
+
+namespace {
+
+double image_area(const Points2& p, int a, int b, int c) {
+  return 0.5 *
+         ((p(b, 0) - p(a, 0)) * (p(c, 1) - p(a, 1)) - (p(c, 0) - p(a, 0)) * (p(b, 1) - p(a, 1)));
+}
+
+// One face of a free vertex's star, seen from that vertex: the image positions of the other
+// two corners (b, c, in the face's CCW order after the vertex) and the inverse of the source
+// edge matrix S = [B − P, C − P], so that the face's Jacobian is J = [b − p, c − p] · S⁻¹.
+// w = S⁻ᵀ·(1, 1) is what moving the vertex does to J: dJ = −dp · wᵀ.
+struct StarFace {
+  Vec2 b, c;
+  Eigen::Matrix2d s_inv;
+  Vec2 w;
+  double weight = 0.0;  // source area
+};
+
+// Untangling energy of one face (Escobar et al., simultaneous untangling and smoothing):
+// |J|²_F / (2 h(σ)) with σ = det J and h(σ) = (σ + sqrt(σ² + 4δ²)) / 2, which stays finite for
+// inverted faces (σ ≤ 0) when δ > 0 and grows without bound as σ → 0⁺ when δ = 0, so its
+// minimisers are untangled and their faces shaped like the source faces. Adds the gradient in
+// the vertex position to `grad` if given:
+//   ∇ = A·(−J w / h + |J|² h'(σ) adj(J)ᵀ w / (2h²)),  h' = (1 + σ/√(σ² + 4δ²)) / 2.
+double face_energy(const StarFace& f, const Vec2& p, double delta, Vec2* grad) {
+  Eigen::Matrix2d e;
+  e.col(0) = f.b - p;
+  e.col(1) = f.c - p;
+  const Eigen::Matrix2d j = e * f.s_inv;
+  const double sigma = j.determinant();
+  const double root = std::sqrt(sigma * sigma + 4.0 * delta * delta);
+  const double h = 0.5 * (sigma + root);
+  if (!(h > 0.0)) return std::numeric_limits<double>::infinity();
+  const double norm2 = j.squaredNorm();
+  if (grad) {
+    const double dh = root > 0.0 ? 0.5 * (1.0 + sigma / root) : 1.0;
+    Eigen::Matrix2d adj;
+    adj << j(1, 1), -j(0, 1), -j(1, 0), j(0, 0);
+    *grad += f.weight * (-(j * f.w) / h + norm2 * dh * (adj.transpose() * f.w) / (2.0 * h * h));
+  }
+  return f.weight * norm2 / (2.0 * h);
+}
+
+double star_energy(const std::vector<StarFace>& star, const Vec2& p, double delta,
+                   Vec2* grad = nullptr) {
+  if (grad) grad->setZero();
+  double sum = 0.0;
+  for (const StarFace& f : star) sum += face_energy(f, p, delta, grad);
+  return sum;
+}
+
+// A few steps of gradient descent with backtracking on a vertex's star energy, from p0; the
+// sweeps repeat, so each visit need not converge.
+Vec2 descend(const std::vector<StarFace>& faces, const Vec2& p0, double scale, double delta) {
+  Vec2 p = p0, g;
+  double energy = star_energy(faces, p, delta, &g);
+  for (int it = 0; it < 20 && std::isfinite(energy); ++it) {
+    const double gn = g.norm();
+    if (!(gn > 0.0) || !std::isfinite(gn)) break;
+    double step = 0.5 * scale / gn;
+    bool moved = false;
+    for (int ls = 0; ls < 20; ++ls, step *= 0.5) {
+      const Vec2 q = p - step * g;
+      const double e = star_energy(faces, q, delta);
+      if (e < energy - 1e-4 * step * gn * gn) {
+        p = q;
+        energy = star_energy(faces, p, delta, &g);
+        moved = true;
+        break;
+      }
+    }
+    if (!moved) break;
+  }
+  return p;
+}
+
+// The state of one untangle_flipped_faces() call: the mesh's vertex stars, which vertices are
+// fixed, the source areas, and the map being untangled.
+class Untangler {
+ public:
+  Untangler(const TriMesh& mesh, const std::vector<int>& fixed, Points2& mapped)
+      : mesh_(mesh), F_(mesh.faces), mapped_(mapped) {
+    const Eigen::Index nv = mesh.n_vertices();
+    star_.resize(static_cast<size_t>(nv));
+    for (Eigen::Index t = 0; t < mesh.n_faces(); ++t)
+      for (int k = 0; k < 3; ++k)
+        star_[static_cast<size_t>(F_(t, k))].push_back(static_cast<int>(t));
+    is_fixed_.assign(static_cast<size_t>(nv), 0);
+    for (int v : fixed)
+      if (v >= 0 && v < nv) is_fixed_[static_cast<size_t>(v)] = 1;
+    source_area_ = signed_face_areas(mesh.vertices, F_);
+    ring_of_.assign(static_cast<size_t>(nv), -1);
+  }
+
+  bool is_bad(Eigen::Index t) const {
+    return !(image_area(mapped_, F_(t, 0), F_(t, 1), F_(t, 2)) > 0.0);
+  }
+
+  // The corners of the bad faces and every vertex up to `grow` rings around them
+  // (breadth-first, in visiting order).
+  std::vector<int> region(const std::vector<int>& bad_faces, int grow) {
+    std::vector<int> region;
+    for (int t : bad_faces)
+      for (int k = 0; k < 3; ++k) visit(F_(t, k), 0, region);
+    for (size_t head = 0; head < region.size(); ++head) {
+      const int v = region[head];
+      const int d = ring_of_[static_cast<size_t>(v)];
+      if (d >= grow) continue;
+      for (int t : star_[static_cast<size_t>(v)])
+        for (int k = 0; k < 3; ++k) visit(F_(t, k), d + 1, region);
+    }
+    for (int v : region) ring_of_[static_cast<size_t>(v)] = -1;
+    return region;
+  }
+
+  // δ from the worst face of the region (Escobar et al.): δ² = ε(ε − σ_min) while faces are
+  // inverted or nearly so, 0 once every σ ≥ ε (σ = image area / source area = det J).
+  double barrier_delta(const std::vector<int>& region, double eps) const {
+    double sigma_min = std::numeric_limits<double>::infinity();
+    for (int v : region)
+      for (int t : star_[static_cast<size_t>(v)])
+        sigma_min = std::min(sigma_min,
+                             image_area(mapped_, F_(t, 0), F_(t, 1), F_(t, 2)) / source_area_[t]);
+    return sigma_min < eps ? std::sqrt(eps * (eps - sigma_min)) : 0.0;
+  }
+
+  // Moves the free vertex v downhill on its star's untangling energy.
+  void relax(int v, double delta, std::vector<StarFace>& faces) const {
+    if (is_fixed_[static_cast<size_t>(v)]) return;
+    faces.clear();
+    double scale = 0.0;
+    const Vec2 p0 = mapped_.row(v).transpose();
+    for (int t : star_[static_cast<size_t>(v)]) {
+      int k = 0;
+      while (F_(t, k) != v) ++k;
+      const int ib = F_(t, (k + 1) % 3), ic = F_(t, (k + 2) % 3);
+      StarFace f;
+      f.b = mapped_.row(ib).transpose();
+      f.c = mapped_.row(ic).transpose();
+      Eigen::Matrix2d s;
+      s.col(0) = (mesh_.vertices.row(ib) - mesh_.vertices.row(v)).transpose();
+      s.col(1) = (mesh_.vertices.row(ic) - mesh_.vertices.row(v)).transpose();
+      f.s_inv = s.inverse();
+      f.w = f.s_inv.transpose() * Vec2(1.0, 1.0);
+      f.weight = std::abs(source_area_[t]);
+      scale = std::max({scale, (f.b - p0).norm(), (f.c - p0).norm()});
+      faces.push_back(f);
+    }
+    if (faces.empty() || !(scale > 0.0)) return;
+    mapped_.row(v) = descend(faces, p0, scale, delta).transpose();
+  }
+
+  // The bad faces around the region (only those can have changed), sorted and unique.
+  std::vector<int> bad_faces_around(const std::vector<int>& region) const {
+    std::vector<int> now;
+    for (int v : region)
+      for (int t : star_[static_cast<size_t>(v)])
+        if (is_bad(t)) now.push_back(t);
+    std::sort(now.begin(), now.end());
+    now.erase(std::unique(now.begin(), now.end()), now.end());
+    return now;
+  }
+
+ private:
+  void visit(int u, int ring, std::vector<int>& region) {
+    if (ring_of_[static_cast<size_t>(u)] >= 0) return;
+    ring_of_[static_cast<size_t>(u)] = ring;
+    region.push_back(u);
+  }
+
+  const TriMesh& mesh_;
+  const Eigen::Matrix<int, Eigen::Dynamic, 3>& F_;
+  Points2& mapped_;
+  std::vector<std::vector<int>> star_;  // faces around each vertex
+  std::vector<char> is_fixed_;
+  Eigen::VectorXd source_area_;
+  std::vector<int> ring_of_;  // -1 outside the region being built
+};
+
+}  // namespace
+
+int untangle_flipped_faces(const TriMesh& mesh, const std::vector<int>& fixed, int rounds,
+                           Points2& mapped) {
+  if (mapped.rows() != mesh.n_vertices() || mapped.cols() != 2)
+    throw InputError("untangle_flipped_faces: " + std::to_string(mapped.rows()) +
+                     " mapped vertices for a mesh of " + std::to_string(mesh.n_vertices()));
+  Untangler u(mesh, fixed, mapped);
+  std::vector<int> bad_faces;
+  for (Eigen::Index t = 0; t < mesh.n_faces(); ++t)
+    if (u.is_bad(t)) bad_faces.push_back(static_cast<int>(t));
+  if (bad_faces.empty() || rounds <= 0) return static_cast<int>(bad_faces.size());
+
+  // The region grows by one ring when a sweep makes no progress, up to kMaxRings rings around
+  // the bad faces; the work per sweep stays proportional to the region, not to the mesh.
+  constexpr int kMaxRings = 50;
+  constexpr double kEps = 1e-3;
+  int grow = 1;
+  std::vector<StarFace> faces;
+  for (int round = 0; round < rounds && !bad_faces.empty(); ++round) {
+    const std::vector<int> region = u.region(bad_faces, grow);
+    const double delta = u.barrier_delta(region, kEps);
+    for (int v : region) u.relax(v, delta, faces);
+    std::vector<int> now = u.bad_faces_around(region);
+    if (now.size() >= bad_faces.size() && ++grow > kMaxRings) {
+      bad_faces.swap(now);
+      break;  // the region is as large as it gets and nothing improves
+    }
+    bad_faces.swap(now);
+  }
+  return static_cast<int>(bad_faces.size());
+}
+
+}  // namespace fdaqc
