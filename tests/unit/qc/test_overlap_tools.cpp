@@ -1,4 +1,4 @@
-// Laplacian smoothing of μ and local untangling (qc/overlap_correction.h): properties with known
+// Laplacian smoothing of μ (qc/beltrami_updates.h) and local untangling (qc/untangle.h):
 // answers on the unit-disk mesh.
 #include <catch2/catch.hpp>
 
