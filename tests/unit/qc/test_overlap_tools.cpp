@@ -1,5 +1,5 @@
 // Laplacian smoothing of μ (qc/beltrami_updates.h) and local untangling (qc/untangle.h):
-// answers on the unit-disk mesh.
+// properties with known answers on the unit-disk mesh.
 #include <catch2/catch.hpp>
 
 #include <cmath>
