@@ -1,5 +1,5 @@
-// Laplacian smoothing of μ and local untangling (qc/overlap_correction.h): properties with known
-// answers on the unit-disk mesh.
+// Laplacian smoothing of μ (qc/beltrami_updates.h) and local untangling (qc/untangle.h):
+// properties with known answers on the unit-disk mesh.
 #include <catch2/catch.hpp>
 
 #include <cmath>
