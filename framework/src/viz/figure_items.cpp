@@ -1,0 +1,201 @@
+// Replaying a panel's recorded items on the page: one drawing function per item kind.
+#include <algorithm>
+#include <cmath>
+#include <variant>
+
+#include "figure_internal.h"
+
+namespace fdaqc::viz::detail {
+
+namespace {
+
+void draw_path(cairo_t* cr, const PanelLayout& L, const Points2& pts, bool closed) {
+  bool pen = false;
+  for (Eigen::Index i = 0; i < pts.rows(); ++i) {
+    if (!std::isfinite(pts(i, 0)) || !std::isfinite(pts(i, 1))) {
+      pen = false;  // a NaN breaks a chart line
+      continue;
+    }
+    const Vec2 q = L.page(pts(i, 0), pts(i, 1));
+    pen ? cairo_line_to(cr, q.x(), q.y()) : cairo_move_to(cr, q.x(), q.y());
+    pen = true;
+  }
+  if (closed) cairo_close_path(cr);
+}
+
+void draw_one(const Painter& p, const PanelLayout& L, const PathItem& it) {
+  cairo_t* cr = p.cr();
+  cairo_new_path(cr);
+  draw_path(cr, L, it.pts, it.closed);
+  if (it.fill.a > 0) {
+    set_color(cr, it.fill);
+    cairo_fill_preserve(cr);
+  }
+  if (it.style.width > 0) {
+    apply_line(cr, it.style);
+    cairo_stroke(cr);
+  }
+  cairo_new_path(cr);
+  if (it.markers)
+    for (Eigen::Index i = 0; i < it.pts.rows(); ++i)
+      if (std::isfinite(it.pts(i, 0)) && std::isfinite(it.pts(i, 1))) {
+        const Vec2 q = L.page(it.pts(i, 0), it.pts(i, 1));
+        draw_marker(cr, *it.markers, q.x(), q.y());
+      }
+}
+
+void draw_one(const Painter& p, const PanelLayout& L, const PointsItem& it) {
+  cairo_t* cr = p.cr();
+  for (Eigen::Index i = 0; i < it.pts.rows(); ++i) {
+    const Vec2 q = L.page(it.pts(i, 0), it.pts(i, 1));
+    draw_marker(cr, it.style, q.x(), q.y());
+  }
+}
+
+void draw_one(const Painter& p, const PanelLayout& L, const LabelsItem& it) {
+  const double size = it.style.font_size > 0 ? it.style.font_size : p.tick_fs();
+  Vec2 c = Vec2::Zero();
+  for (Eigen::Index i = 0; i < it.anchors.rows(); ++i)
+    c += L.page(it.anchors(i, 0), it.anchors(i, 1));
+  if (it.anchors.rows() > 0) c /= static_cast<double>(it.anchors.rows());
+  for (Eigen::Index i = 0; i < it.anchors.rows(); ++i) {
+    const Vec2 a = L.page(it.anchors(i, 0), it.anchors(i, 1));
+    Vec2 at = a;
+    if (it.radial) {
+      Vec2 dir = a - c;
+      // Near the centroid (or a single label): up and to the right, as by hand.
+      dir = dir.norm() > 1e-6 ? dir.normalized() : Vec2(0.7071, -0.7071);
+      const double tw = p.width(it.texts[i], size, it.style.bold);
+      const double th = 0.72 * size;
+      const double reach =
+          it.clearance + 1.5 + 0.5 * (std::abs(dir.x()) * tw + std::abs(dir.y()) * th);
+      at = a + reach * dir;
+    }
+    p.text(it.texts[i], at.x(), at.y(), 0.5, 0.5, size, it.style.color, it.style.bold, 0.0,
+           it.style.halo, it.style.halo_width);
+  }
+}
+
+void draw_one(const Painter& p, const PanelLayout& L, const SegmentsItem& it) {
+  cairo_t* cr = p.cr();
+  cairo_new_path(cr);
+  for (Eigen::Index i = 0; i < it.from.rows(); ++i) {
+    const Vec2 a = L.page(it.from(i, 0), it.from(i, 1));
+    const Vec2 b = L.page(it.to(i, 0), it.to(i, 1));
+    cairo_move_to(cr, a.x(), a.y());
+    cairo_line_to(cr, b.x(), b.y());
+  }
+  apply_line(cr, it.style);
+  cairo_stroke(cr);
+}
+
+void draw_one(const Painter& p, const PanelLayout& L, const MeshItem& it) {
+  cairo_t* cr = p.cr();
+  auto tri = [&](Eigen::Index f) {
+    for (int k = 0; k < 3; ++k) {
+      const int v = it.f(f, k);
+      const Vec2 q = L.page(it.v(v, 0), it.v(v, 1));
+      k == 0 ? cairo_move_to(cr, q.x(), q.y()) : cairo_line_to(cr, q.x(), q.y());
+    }
+    cairo_close_path(cr);
+  };
+  cairo_new_path(cr);
+  cairo_set_dash(cr, nullptr, 0, 0);
+  cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
+  if (!it.face_colors.empty()) {
+    for (Eigen::Index f = 0; f < it.f.rows(); ++f) {
+      tri(f);
+      const RGBA& c = it.face_colors[f];
+      set_color(cr, c);
+      if (c.a >= 1.0) {
+        // Stroking each face in its own colour hides the hairline seams that
+        // antialiasing leaves between abutting filled triangles.
+        cairo_fill_preserve(cr);
+        cairo_set_line_width(cr, 0.6);
+        cairo_stroke(cr);
+      } else {
+        cairo_fill(cr);
+      }
+    }
+  } else if (it.fill.a > 0) {
+    for (Eigen::Index f = 0; f < it.f.rows(); ++f) tri(f);
+    set_color(cr, it.fill);
+    cairo_fill(cr);
+  }
+  if (it.wire.width > 0) {
+    // One path for all faces: shared edges are painted once, so a translucent wire
+    // colour stays uniform.
+    for (Eigen::Index f = 0; f < it.f.rows(); ++f) tri(f);
+    apply_line(cr, it.wire);
+    cairo_stroke(cr);
+  }
+}
+
+void draw_one(const Painter& p, const PanelLayout& L, const ImageItem& it) {
+  cairo_t* cr = p.cr();
+  CairoPtr<cairo_surface_t> img(cairo_image_surface_create(CAIRO_FORMAT_ARGB32, it.w, it.h));
+  cairo_surface_flush(img.get());
+  unsigned char* data = cairo_image_surface_get_data(img.get());
+  const int stride = cairo_image_surface_get_stride(img.get());
+  for (int y = 0; y < it.h; ++y)
+    std::copy_n(it.argb.data() + static_cast<std::size_t>(y) * it.w, it.w,
+                reinterpret_cast<std::uint32_t*>(data + static_cast<std::size_t>(y) * stride));
+  cairo_surface_mark_dirty(img.get());
+  // Surface coordinate u covers pixel column floor(u), whose centre is at u = x + 0.5:
+  // page = S·(A·(u - 0.5, v - 0.5) + t) + T with S = diag(sx, -sy).
+  const PixelToWorld& m = it.map;
+  const Vec2 o = L.page(0, 0);
+  const double wx = m.x0 - 0.5 * (m.xx + m.xy), wy = m.y0 - 0.5 * (m.yx + m.yy);
+  cairo_matrix_t mat;
+  cairo_matrix_init(&mat, L.sx * m.xx, -L.sy * m.yx, L.sx * m.xy, -L.sy * m.yy, o.x() + L.sx * wx,
+                    o.y() - L.sy * wy);
+  cairo_save(cr);
+  cairo_transform(cr, &mat);
+  cairo_set_source_surface(cr, img.get(), 0, 0);
+  cairo_pattern_set_filter(cairo_get_source(cr),
+                           it.nearest ? CAIRO_FILTER_NEAREST : CAIRO_FILTER_GOOD);
+  cairo_pattern_set_extend(cairo_get_source(cr), CAIRO_EXTEND_PAD);
+  cairo_rectangle(cr, 0, 0, it.w, it.h);
+  cairo_clip(cr);
+  cairo_paint_with_alpha(cr, it.alpha);
+  cairo_restore(cr);
+}
+
+void draw_one(const Painter& p, const PanelLayout& L, const RefLineItem& it) {
+  cairo_t* cr = p.cr();
+  cairo_new_path(cr);
+  if (it.vertical) {
+    const double x = L.page(it.value, 0).x();
+    cairo_move_to(cr, x, L.plot.y), cairo_line_to(cr, x, L.plot.bottom());
+  } else {
+    const double y = L.page(0, it.value).y();
+    cairo_move_to(cr, L.plot.x, y), cairo_line_to(cr, L.plot.right(), y);
+  }
+  apply_line(cr, it.style);
+  cairo_stroke(cr);
+}
+
+}  // namespace
+
+void draw_item(const Painter& p, const PanelLayout& L, const Item& item) {
+  std::visit([&](const auto& it) { draw_one(p, L, it); }, item);
+}
+
+void draw_refline_labels(const Painter& p, const PanelLayout& L, const PanelData& d) {
+  for (const Item& item : d.items) {
+    const auto* it = std::get_if<RefLineItem>(&item);
+    if (!it || it->label.empty()) continue;
+    if (it->vertical) {
+      const double x = L.page(it->value, 0).x();
+      const bool flip = x > L.plot.x + 0.75 * L.plot.w;  // keep the label inside the plot
+      p.text(it->label, flip ? x - 4 : x + 4, L.plot.y + 3, flip ? 1.0 : 0.0, 0.0, L.tick_fs,
+             it->style.color.with_alpha(1.0), false, 0.0, colors::white, 3.0);
+    } else {
+      const double y = L.page(0, it->value).y();
+      p.text(it->label, L.plot.right() - 4, y - 3, 1.0, 1.0, L.tick_fs,
+             it->style.color.with_alpha(1.0), false, 0.0, colors::white, 3.0);
+    }
+  }
+}
+
+}  // namespace fdaqc::viz::detail
