@@ -15,5 +15,6 @@ void add_register_command(CLI::App& app);
 void add_map_command(CLI::App& app);
 void add_ablate_command(CLI::App& app);
 void add_morph_command(CLI::App& app);
+void add_cluster_command(CLI::App& app);
 
 }  // namespace fdaqc::cli

@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   fdaqc::cli::add_morph_command(app);
   fdaqc::cli::add_analyze_command(app);
   fdaqc::cli::add_merge_command(app);
+  fdaqc::cli::add_cluster_command(app);
   fdaqc::cli::add_ablate_command(app);
   fdaqc::cli::add_plugins_command(app);
   try {

@@ -30,6 +30,7 @@ Clustering GenCommunitiesClusterer::cluster(const Eigen::MatrixXd& d) const {
   c.labels = r.labels;
   c.n_clusters = r.n_communities;
   c.singletons = singleton_specimens(c.labels);
+  c.graph = g.diagnostics;
   std::ostringstream s;
   s << "gen_communities: " << r.n_communities << " communities (" << r.communities_before_repair
     << " before fracture repair, " << r.repair_merges << " merges), " << r.isolated.size()

@@ -11,11 +11,15 @@ Graph build_graph(const Eigen::MatrixXd& d, const GraphOptions& options, const s
   g.weights = analysis::gaussian_kernel(d);
   if (options.adaptive_threshold) {
     auto t =
-        analysis::adaptive_threshold(g.weights, options.lambda, options.max_threshold_iterations);
+        analysis::adaptive_threshold(g.weights, options.lambda, options.max_threshold_iterations,
+                                     options.row_stats_include_diagonal);
     g.weights = std::move(t.graph);
     g.threshold_iterations = t.iterations;
     g.threshold_converged = t.converged;
   }
+  g.diagnostics = analysis::graph_diagnostics(g.weights);
+  g.diagnostics.threshold_passes = g.threshold_iterations;
+  g.diagnostics.threshold_converged = g.threshold_converged;
   return g;
 }
 

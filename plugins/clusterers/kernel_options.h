@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 
 #include "fdaqc/config/fields.h"
+#include "fdaqc/interfaces/clusterer.h"
 
 namespace fdaqc {
 
@@ -17,6 +18,9 @@ struct GraphOptions {
   double lambda = 1.0;
   /// Cap on thresholding passes (it converges in finitely many; the cap is a safeguard).
   int max_threshold_iterations = 100;
+  /// Row statistics (mean, std) of the thresholding over the whole row, the diagonal
+  /// (self-similarity 1) included, as Choi et al.'s MATLAB code; false = off-diagonal only.
+  bool row_stats_include_diagonal = true;
 
   template <class V>
   void visit(V& v) {
@@ -25,6 +29,8 @@ struct GraphOptions {
     v.field("lambda", lambda, "thresholding parameter λ", config::Range{-10.0, 10.0});
     v.field("max_threshold_iterations", max_threshold_iterations, "cap on thresholding passes",
             config::Range{1, 10000});
+    v.field("row_stats_include_diagonal", row_stats_include_diagonal,
+            "thresholding row mean/std include the diagonal W_ii = 1 (as the authors' code)");
   }
 };
 
@@ -33,6 +39,7 @@ struct Graph {
   Eigen::MatrixXd weights;  ///< #n by n
   int threshold_iterations = 0;
   bool threshold_converged = true;
+  GraphDiagnostics diagnostics;  ///< edges, isolated nodes, components, passes of `weights`
 };
 
 /// Validates `d` (require_dissimilarity, naming `who`), builds W and thresholds it if asked.

@@ -36,6 +36,7 @@ Clustering SpectralClusterer::cluster(const Eigen::MatrixXd& d) const {
   c.labels = r.labels;
   c.n_clusters = r.n_clusters;
   c.singletons = singleton_specimens(c.labels);
+  c.graph = g.diagnostics;
   std::ostringstream s;
   s << "spectral: k = " << options_.k << ", " << r.n_clusters << " non-empty clusters, inertia "
     << r.inertia << ", " << c.singletons.size() << " singletons";

@@ -95,6 +95,62 @@ Eigen::VectorXd erdos(const std::vector<std::vector<Edge>>& adj, const std::vect
   return eps;
 }
 
+// Fracture repair of the communities `label` (0-based, numbered by first member) of the graph
+// `adj`; returns canonical labels and counts the merges.
+std::vector<int> repair(const std::vector<std::vector<Edge>>& adj, std::vector<int> label,
+                        int* merges) {
+  const int n = int(adj.size());
+  int m = 0;
+  for (int x : label) m = std::max(m, x + 1);
+  // Fracture repair on K (double precision throughout): k_gh = total weight of the edges
+  // between g and h, k_gg = total weight of the edges inside g, each edge counted once (as the
+  // authors' code does; CᵀWC would count an inside edge twice).
+  std::vector<std::vector<int>> members(m);
+  for (int v = 0; v < n; ++v) members[label[v]].push_back(v);
+  Eigen::MatrixXd k = Eigen::MatrixXd::Zero(m, m);
+  for (int v = 0; v < n; ++v)
+    for (const auto& e : adj[v])
+      if (e.to > v) {
+        const int g = label[v], h = label[e.to];
+        k(g, h) += e.w;
+        if (g != h) k(h, g) += e.w;
+      }
+  std::vector<bool> alive(m, true);
+  for (;;) {
+    int bg = -1, bh = -1;
+    double best = -1.0;
+    for (int g = 0; g < m; ++g) {
+      if (!alive[g]) continue;
+      for (int h = g + 1; h < m; ++h) {
+        if (!alive[h]) continue;
+        if (!(k(g, h) > std::min(k(g, g), k(h, h)))) continue;
+        const double size = double(std::max(members[g].size(), members[h].size()));
+        const double score = k(g, h) / (size * size);
+        if (score > best) {
+          best = score;
+          bg = g;
+          bh = h;
+        }
+      }
+    }
+    if (bg < 0) break;
+    // Merge bh into bg: the edges between them become inside edges (counted once).
+    const double inside = k(bg, bg) + k(bh, bh) + k(bg, bh);
+    k.row(bg) += k.row(bh);
+    k.col(bg) += k.col(bh);
+    k(bg, bg) = inside;
+    k.row(bh).setZero();
+    k.col(bh).setZero();
+    members[bg].insert(members[bg].end(), members[bh].begin(), members[bh].end());
+    members[bh].clear();
+    alive[bh] = false;
+    ++*merges;
+  }
+  for (int g = 0; g < m; ++g)
+    for (int v : members[g]) label[v] = g;
+  return canonical_labels(label);
+}
+
 }  // namespace
 
 Eigen::VectorXd generalized_erdos_numbers(const Eigen::MatrixXd& w, int root,
@@ -116,23 +172,34 @@ GenCommunities gen_communities(const Eigen::MatrixXd& w, const GenOptions& optio
   std::vector<int> degree(n);
   for (int j = 0; j < n; ++j) degree[j] = int(adj[j].size());
 
-  // Closest unpopular friend of every node (SPEC §7).
+  // Erdős numbers for every root: eps_to[m](n) = ε_{n→m}, node n's number with m as the root.
+  std::vector<Eigen::VectorXd> eps_to(n);
+  for (int m = 0; m < n; ++m) {
+    if (adj[m].empty()) continue;
+    int sweeps = 0;
+    bool converged = false;
+    eps_to[m] = erdos(adj, comp, m, options, &sweeps, &converged);
+    r.max_sweeps_used = std::max(r.max_sweeps_used, sweeps);
+    if (!converged) ++r.unconverged_roots;
+  }
+
+  // Closest unpopular friend of every node (docs/analysis.md "GEN"): the candidates m of n are
+  // ranked by ε_{n→m} (n's own Erdős number with m as the root), as the authors' code does.
   std::vector<int> order;
+  std::vector<double> key(n);
   for (int v = 0; v < n; ++v) {
     if (adj[v].empty()) {
       r.cuf[v] = v;
       r.isolated.push_back(v);
       continue;
     }
-    int sweeps = 0;
-    bool converged = false;
-    const Eigen::VectorXd eps = erdos(adj, comp, v, options, &sweeps, &converged);
-    r.max_sweeps_used = std::max(r.max_sweeps_used, sweeps);
-    if (!converged) ++r.unconverged_roots;
     order.clear();
     for (int j = 0; j < n; ++j)
-      if (j != v && std::isfinite(eps[j])) order.push_back(j);
-    std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return eps[a] < eps[b]; });
+      if (j != v && comp[j] == comp[v]) {
+        key[j] = eps_to[j](v);
+        order.push_back(j);
+      }
+    std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return key[a] < key[b]; });
     int friend_ = order[0];
     for (std::size_t i = 1; i < order.size(); ++i)
       if (degree[order[i]] <= degree[order[i - 1]]) {
@@ -158,46 +225,21 @@ GenCommunities gen_communities(const Eigen::MatrixXd& w, const GenOptions& optio
   for (int x : label) m = std::max(m, x + 1);
   r.communities_before_repair = m;
 
-  // Fracture repair on K = Cᵀ W C (diagonal of W excluded), double precision throughout.
-  std::vector<std::vector<int>> members(m);
-  for (int v = 0; v < n; ++v) members[label[v]].push_back(v);
-  Eigen::MatrixXd k = Eigen::MatrixXd::Zero(m, m);
-  for (int v = 0; v < n; ++v)
-    for (const auto& e : adj[v]) k(label[v], label[e.to]) += e.w;
-  std::vector<bool> alive(m, true);
-  for (;;) {
-    int bg = -1, bh = -1;
-    double best = -1.0;
-    for (int g = 0; g < m; ++g) {
-      if (!alive[g]) continue;
-      for (int h = g + 1; h < m; ++h) {
-        if (!alive[h]) continue;
-        if (!(k(g, h) > std::min(k(g, g), k(h, h)))) continue;
-        const double size = double(std::max(members[g].size(), members[h].size()));
-        const double score = k(g, h) / (size * size);
-        if (score > best) {
-          best = score;
-          bg = g;
-          bh = h;
-        }
-      }
-    }
-    if (bg < 0) break;
-    // Merge bh into bg.
-    k.row(bg) += k.row(bh);
-    k.col(bg) += k.col(bh);
-    k.row(bh).setZero();
-    k.col(bh).setZero();
-    members[bg].insert(members[bg].end(), members[bh].begin(), members[bh].end());
-    members[bh].clear();
-    alive[bh] = false;
-    ++r.repair_merges;
-  }
-  for (int g = 0; g < m; ++g)
-    for (int v : members[g]) label[v] = g;
-  r.labels = canonical_labels(label);
+  r.labels = repair(adj, label, &r.repair_merges);
   for (int x : r.labels) r.n_communities = std::max(r.n_communities, x + 1);
   return r;
+}
+
+std::vector<int> fracture_repair(const Eigen::MatrixXd& w, const std::vector<int>& communities,
+                                 int* merges) {
+  const auto adj = adjacency(w);
+  if (communities.size() != adj.size())
+    throw InputError("fracture_repair: " + std::to_string(communities.size()) +
+                     " community labels for " + std::to_string(adj.size()) + " nodes");
+  int count = 0;
+  auto out = repair(adj, canonical_labels(communities), &count);
+  if (merges) *merges = count;
+  return out;
 }
 
 }  // namespace fdaqc::analysis

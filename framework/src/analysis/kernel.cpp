@@ -40,13 +40,16 @@ Eigen::MatrixXd gaussian_kernel(const Eigen::MatrixXd& d) {
   return w;
 }
 
-ThresholdResult adaptive_threshold(const Eigen::MatrixXd& w, double lambda, int max_iterations) {
+ThresholdResult adaptive_threshold(const Eigen::MatrixXd& w, double lambda, int max_iterations,
+                                   bool include_diagonal) {
   if (w.rows() != w.cols() || w.rows() < 2)
     throw InputError("adaptive_threshold: need a square matrix with n >= 2, got " +
                      std::to_string(w.rows()) + " by " + std::to_string(w.cols()));
   require_finite(w, "adaptive_threshold");
   if (!std::isfinite(lambda)) throw InputError("adaptive_threshold: lambda must be finite");
   if (max_iterations < 1) throw InputError("adaptive_threshold: max_iterations must be >= 1");
+  if (!include_diagonal && w.rows() < 3)
+    throw InputError("adaptive_threshold: off-diagonal row statistics need n >= 3");
   const Eigen::Index n = w.rows();
   for (Eigen::Index i = 0; i < n; ++i)
     for (Eigen::Index j = i + 1; j < n; ++j)
@@ -58,11 +61,23 @@ ThresholdResult adaptive_threshold(const Eigen::MatrixXd& w, double lambda, int 
   Eigen::MatrixXd s(n, n);
   for (int it = 1; it <= max_iterations; ++it) {
     for (Eigen::Index i = 0; i < n; ++i) {
-      // Whole row, diagonal included; sample std (n-1): MATLAB mean/std as in Choi et al. 2018.
-      const double mean = current.row(i).mean();
-      const double var = (current.row(i).array() - mean).square().sum() / double(n - 1);
-      const double theta = mean + lambda * std::sqrt(var);
+      double theta = 0.0;
+      if (include_diagonal) {
+        // Whole row, diagonal included; sample std (n-1): MATLAB mean/std as in Choi et al.
+        const double mean = current.row(i).mean();
+        const double var = (current.row(i).array() - mean).square().sum() / double(n - 1);
+        theta = mean + lambda * std::sqrt(var);
+      } else {
+        // The n-1 off-diagonal entries only; sample std (n-2).
+        const double sum = current.row(i).sum() - current(i, i);
+        const double mean = sum / double(n - 1);
+        double ss = 0.0;
+        for (Eigen::Index j = 0; j < n; ++j)
+          if (j != i) ss += (current(i, j) - mean) * (current(i, j) - mean);
+        theta = mean + lambda * std::sqrt(ss / double(n - 2));
+      }
       for (Eigen::Index j = 0; j < n; ++j) s(i, j) = current(i, j) >= theta ? 1.0 : 0.0;
+      if (!include_diagonal) s(i, i) = 1.0;
     }
     Eigen::MatrixXd next = 0.5 * (s + s.transpose());
     result.iterations = it;
@@ -75,6 +90,35 @@ ThresholdResult adaptive_threshold(const Eigen::MatrixXd& w, double lambda, int 
   }
   result.graph = std::move(current);
   return result;
+}
+
+GraphDiagnostics graph_diagnostics(const Eigen::MatrixXd& w) {
+  if (w.rows() != w.cols())
+    throw InputError("graph_diagnostics: need a square matrix, got " + std::to_string(w.rows()) +
+                     " by " + std::to_string(w.cols()));
+  const Eigen::Index n = w.rows();
+  GraphDiagnostics g;
+  g.available = true;
+  std::vector<int> parent(static_cast<std::size_t>(n));
+  for (Eigen::Index i = 0; i < n; ++i) parent[i] = int(i);
+  auto find = [&](int x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  };
+  std::vector<int> degree(static_cast<std::size_t>(n), 0);
+  for (Eigen::Index i = 0; i < n; ++i)
+    for (Eigen::Index j = i + 1; j < n; ++j)
+      if (w(i, j) > 0 || w(j, i) > 0) {
+        ++g.edges;
+        ++degree[i];
+        ++degree[j];
+        parent[find(int(i))] = find(int(j));
+      }
+  for (Eigen::Index i = 0; i < n; ++i) {
+    if (degree[i] == 0) ++g.isolated;
+    if (find(int(i)) == int(i)) ++g.components;
+  }
+  return g;
 }
 
 }  // namespace fdaqc::analysis

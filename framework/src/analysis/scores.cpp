@@ -1,6 +1,8 @@
 #include "fdaqc/analysis/scores.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 
 #include "fdaqc/analysis/matrices.h"
@@ -88,8 +90,18 @@ double adjusted_rand_index(const std::vector<int>& truth, const std::vector<int>
   return (sum_ij - expected) / denom;
 }
 
+NmiNormalisation parse_nmi_normalisation(const std::string& name) {
+  if (name == "geometric") return NmiNormalisation::kGeometric;
+  if (name == "arithmetic") return NmiNormalisation::kArithmetic;
+  throw InputError("analysis.nmi: '" + name + "' is not a normalisation (geometric, arithmetic)");
+}
+
+const char* nmi_normalisation_name(NmiNormalisation method) {
+  return method == NmiNormalisation::kGeometric ? "geometric" : "arithmetic";
+}
+
 double normalized_mutual_information(const std::vector<int>& truth,
-                                     const std::vector<int>& predicted) {
+                                     const std::vector<int>& predicted, NmiNormalisation method) {
   const auto c = contingency(truth, predicted, "normalized_mutual_information");
   const double hu = entropy(c.rows, c.n), hv = entropy(c.cols, c.n);
   if (c.rows.size() == 1 && c.cols.size() == 1) return 1.0;
@@ -100,7 +112,8 @@ double normalized_mutual_information(const std::vector<int>& truth,
       const double nij = c.table(i, j);
       if (nij > 0) mi += nij / c.n * std::log(c.n * nij / (c.rows[i] * c.cols[j]));
     }
-  const double nmi = mi / (0.5 * (hu + hv));
+  const double norm = method == NmiNormalisation::kGeometric ? std::sqrt(hu * hv) : 0.5 * (hu + hv);
+  const double nmi = mi / norm;
   return std::clamp(nmi, 0.0, 1.0);
 }
 
@@ -124,6 +137,37 @@ double loo_1nn_accuracy(const Eigen::MatrixXd& d, const std::vector<int>& labels
     if (labels[best] == labels[i]) ++correct;
   }
   return double(correct) / double(d.rows());
+}
+
+double mean_silhouette(const Eigen::MatrixXd& d, const std::vector<int>& clusters) {
+  if (d.rows() != d.cols() || d.rows() < 1)
+    throw InputError("mean_silhouette: need a non-empty square matrix");
+  if (static_cast<Eigen::Index>(clusters.size()) != d.rows())
+    throw InputError("mean_silhouette: " + std::to_string(clusters.size()) +
+                     " cluster labels for " + std::to_string(d.rows()) + " specimens");
+  require_finite(d, "mean_silhouette");
+  const std::vector<int> c = canonical_labels(clusters);
+  int k = 0;
+  for (int x : c) k = std::max(k, x + 1);
+  const Eigen::Index n = d.rows();
+  if (k <= 1 || k >= n) return 0.0;
+  std::vector<int> size(k, 0);
+  for (int x : c) ++size[x];
+  double total = 0.0;
+  std::vector<double> sum(k);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    if (size[c[i]] == 1) continue;  // s_i = 0
+    std::fill(sum.begin(), sum.end(), 0.0);
+    for (Eigen::Index j = 0; j < n; ++j)
+      if (j != i) sum[c[j]] += d(i, j);
+    const double a = sum[c[i]] / double(size[c[i]] - 1);
+    double b = std::numeric_limits<double>::infinity();
+    for (int g = 0; g < k; ++g)
+      if (g != c[i]) b = std::min(b, sum[g] / double(size[g]));
+    const double m = std::max(a, b);
+    if (m > 0) total += (b - a) / m;
+  }
+  return total / double(n);
 }
 
 }  // namespace fdaqc::analysis

@@ -1,7 +1,9 @@
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <fstream>
 #include <numeric>
+#include <sstream>
 
 #include "../../test_support.h"
 #include "fdaqc/analysis/beta_sweep.h"
@@ -73,16 +75,65 @@ TEST_CASE("beta sweep picks the smallest beta among ties", "[analysis]") {
   std::ifstream in(dir.path() / "sweep.csv");
   std::string line;
   std::getline(in, line);
-  CHECK(line == "beta,n_clusters,n_singletons,ari,nmi,purity,loo_1nn,best");
+  CHECK(line ==
+        "beta,n_clusters,n_singletons,ari,nmi,purity,loo_1nn,best,silhouette,graph_edges,"
+        "graph_isolated,graph_components,threshold_passes");
   int lines = 0, best_lines = 0;
   while (std::getline(in, line)) {
     ++lines;
-    if (line.back() == '1') {
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    for (std::string x; std::getline(ss, x, ',');) f.push_back(x);
+    if (line.back() == ',') f.push_back("");
+    REQUIRE(f.size() == 13);
+    CHECK(f[12].empty());  // this clusterer has no graph
+    if (f[7] == "1") {
       ++best_lines;
-      CHECK(line.rfind("0.51,2,0,1,1,1,1,", 0) == 0);
+      CHECK(line.rfind("0.51,2,0,1,1,1,1,1,", 0) == 0);
     }
   }
   CHECK(lines == 101);
   CHECK(best_lines == 1);
   CHECK_THROWS_AS(beta_sweep(fda, qc, ThresholdComponents{}, {0, 1}), InputError);
+}
+
+// The label-free and the nested leave-one-out selections on the sweep above (worked by hand).
+// Silhouette: at β = 0 the clusters are P and D = D_QC (0.2 within, 1 between), at β = 1 they
+// are T and D = D_FDA: every s_i = (1 - 0.2)/1 = 0.8 in both, less in between, so the tie rule
+// picks β = 0, whose clusters P have ARI 0.3243 against T: a label-free criterion can pick the
+// wrong term. Nested LOO: without specimen 3, P and T agree on the other five, so β*_{-3} = 0,
+// and at β = 0 specimen 3 sits with 0, 1, 2 and is predicted label 0 (wrong); without any other
+// specimen β*_{-i} = 0.51 and i is predicted right. Accuracy 5/6; the predicted labels
+// {0,0,0,0,1,1} have ARI (4 - 2.8)/(6.5 - 2.8) = 0.324324 against T (in-sample ARI: 1).
+TEST_CASE("label-free and nested leave-one-out beta selections", "[analysis]") {
+  const std::vector<int> truth{0, 0, 0, 1, 1, 1}, p{0, 0, 0, 0, 1, 1};
+  const Eigen::MatrixXd fda = blocks(truth, 0.2, 1.0), qc = blocks(p, 0.2, 1.0);
+  const ThresholdComponents clusterer;
+  const auto r = beta_sweep(fda, qc, clusterer, truth);
+  REQUIRE(r.clusterings.size() == 101);
+  CHECK(r.rows[0].silhouette == Approx(0.8));
+  CHECK(r.rows[100].silhouette == Approx(0.8));
+  CHECK(r.rows[75].silhouette < 0.8 - 1e-3);
+  CHECK(r.best_silhouette == 0);
+  CHECK(r.rows[0].ari == Approx(1.2 / 3.7));
+  const auto nested = nested_loo_beta(fda, qc, clusterer, truth, r);
+  CHECK(nested.beta == std::vector<double>{0.51, 0.51, 0.51, 0.0, 0.51, 0.51});
+  CHECK(nested.predicted == std::vector<int>{0, 0, 0, 0, 1, 1});
+  CHECK(nested.accuracy == Approx(5.0 / 6.0));
+  CHECK(nested.ari == Approx(1.2 / 3.7));
+  CHECK(std::none_of(nested.by_neighbour.begin(), nested.by_neighbour.end(),
+                     [](bool b) { return b; }));
+  BetaSweepOptions coarse;
+  coarse.steps = 4;
+  CHECK_THROWS_AS(nested_loo_beta(fda, qc, clusterer, truth, r, coarse), InputError);
+}
+
+TEST_CASE("beta sweep of one matrix has a single row", "[analysis]") {
+  const std::vector<int> truth{0, 0, 0, 1, 1, 1};
+  const Eigen::MatrixXd fda = blocks(truth, 0.2, 1.0);
+  const auto r = beta_sweep(fda, Eigen::MatrixXd(), ThresholdComponents{}, truth);
+  REQUIRE(r.rows.size() == 1);
+  CHECK(r.rows[0].beta == 1.0);
+  CHECK(r.rows[0].ari == 1.0);
+  CHECK(r.best_dissimilarity == fda);
 }

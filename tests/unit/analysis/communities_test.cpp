@@ -117,3 +117,92 @@ TEST_CASE("GEN rejects bad weight matrices", "[analysis]") {
   a(1, 2) = a(2, 1) = std::nan("");
   CHECK_THROWS_WITH(gen_communities(a), Contains("NaN"));
 }
+
+namespace {
+
+// CUF of every node by the rule of docs/analysis.md with the ranking key key(n, m).
+template <class Key>
+std::vector<int> cuf_by(const Eigen::MatrixXd& w, Key key) {
+  const int n = int(w.rows());
+  std::vector<int> degree(n, 0), out(n);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) degree[i] += (i != j && w(i, j) > 0) ? 1 : 0;
+  for (int v = 0; v < n; ++v) {
+    std::vector<int> order;
+    for (int m = 0; m < n; ++m)
+      if (m != v) order.push_back(m);
+    std::stable_sort(order.begin(), order.end(),
+                     [&](int a, int b) { return key(v, a) < key(v, b); });
+    out[v] = order[0];
+    for (std::size_t i = 1; i < order.size(); ++i)
+      if (degree[order[i]] <= degree[order[i - 1]]) {
+        out[v] = order[i];
+        break;
+      }
+  }
+  return out;
+}
+
+}  // namespace
+
+// The authors' code ranks the candidates m of node n by ε_{n→m} (n's own Erdős number with m
+// as the root), not by the transpose ε_{m→n}. On weighted graphs the two differ; the test
+// takes the first of a fixed sequence of connected random graphs where they give different
+// closest unpopular friends, so it can tell the two rules apart.
+TEST_CASE("GEN ranks friends by the node's own Erdős number (the authors' direction)",
+          "[analysis]") {
+  const int n = 9;
+  bool found = false;
+  for (unsigned seed = 1; seed <= 500 && !found; ++seed) {
+    unsigned state = seed;
+    auto next = [&] {
+      state = state * 1103515245u + 12345u;
+      return double((state >> 8) & 0xffff) / 65536.0;
+    };
+    Eigen::MatrixXd w = Eigen::MatrixXd::Zero(n, n);
+    for (int i = 0; i < n; ++i)
+      for (int j = i + 1; j < n; ++j)
+        if (next() < 0.45) w(i, j) = w(j, i) = 0.1 + next();
+    for (int i = 0; i + 1 < n; ++i)  // a path keeps it connected
+      if (w(i, i + 1) == 0) w(i, i + 1) = w(i + 1, i) = 0.05;
+    std::vector<Eigen::VectorXd> eps(n);  // eps[m](v) = ε_{v→m}
+    for (int m = 0; m < n; ++m) eps[m] = generalized_erdos_numbers(w, m, GenOptions{});
+    const auto own = cuf_by(w, [&](int v, int m) { return eps[m](v); });
+    const auto transposed = cuf_by(w, [&](int v, int m) { return eps[v](m); });
+    if (own == transposed) continue;
+    found = true;
+    INFO("seed " << seed);
+    CHECK(gen_communities(w).cuf == own);
+  }
+  REQUIRE(found);
+}
+
+// Fracture repair counts each edge once. Two triangles {0,1,2}, {3,4,5} of weight-1 edges
+// (k_gg = k_hh = 3 inside edges) joined by the four edges 0-3, 1-4, 2-5, 0-4 (k_gh = 4):
+// 4 > min(3, 3), so they merge; with inside edges counted twice (k_gg = 6, as CᵀWC) they would
+// not. After the merge, k = 3 + 3 + 4 = 10 for the union, which does not merge with the
+// triangle {6,7,8} joined by one edge.
+TEST_CASE("GEN fracture repair counts each inside edge once", "[analysis]") {
+  Eigen::MatrixXd w = Eigen::MatrixXd::Zero(9, 9);
+  auto edge = [&](int a, int b) { w(a, b) = w(b, a) = 1.0; };
+  for (int base : {0, 3, 6}) {
+    edge(base, base + 1);
+    edge(base + 1, base + 2);
+    edge(base, base + 2);
+  }
+  edge(0, 3);
+  edge(1, 4);
+  edge(2, 5);
+  edge(0, 4);
+  edge(5, 6);
+  int merges = -1;
+  const auto labels = fracture_repair(w, {0, 0, 0, 1, 1, 1, 2, 2, 2}, &merges);
+  CHECK(merges == 1);
+  CHECK(labels == std::vector<int>{0, 0, 0, 0, 0, 0, 1, 1, 1});
+  // Three between-edges (k_gh = 3, not > 3): no merge.
+  w(0, 4) = w(4, 0) = 0.0;
+  CHECK(fracture_repair(w, {0, 0, 0, 1, 1, 1, 2, 2, 2}, &merges) ==
+        std::vector<int>{0, 0, 0, 1, 1, 1, 2, 2, 2});
+  CHECK(merges == 0);
+  CHECK_THROWS_WITH(fracture_repair(w, {0, 1}), Contains("2 community labels for 9"));
+}

@@ -83,3 +83,43 @@ TEST_CASE("adaptive thresholding keeps ties (>=) and gives 1/2 for one-sided lin
   asym(0, 1) = 0.5;
   CHECK_THROWS_WITH(adaptive_threshold(asym), Contains("not symmetric"));
 }
+
+TEST_CASE("adaptive thresholding with off-diagonal row statistics", "[analysis]") {
+  // The matrix of the whole-row test. Row 0 off-diagonal [.9,.5,.2,.2]: mean .45,
+  // Σ(x-m)² = .33, sample std (divisor n-2 = 3) sqrt(.11) = .33166, θ_0 = .78166 → S_01 = 1,
+  // S_02 = 0 (rows 1, 3, 4 alike). Row 2 off-diagonal [.5,.5,.5,.5]: std 0, θ = .5 → S_2j = 1
+  // for every j, but S_j2 = 0, so W̃_2j = 1/2. The diagonal is kept at 1.
+  Eigen::MatrixXd w(5, 5);
+  w << 1, .9, .5, .2, .2,  //
+      .9, 1, .5, .2, .2,   //
+      .5, .5, 1, .5, .5,   //
+      .2, .2, .5, 1, .9,   //
+      .2, .2, .5, .9, 1;
+  const auto r = adaptive_threshold(w, 1.0, 1, false);
+  CHECK(r.graph(0, 1) == 1.0);
+  CHECK(r.graph(3, 4) == 1.0);
+  CHECK(r.graph(0, 2) == 0.5);
+  CHECK(r.graph(2, 0) == 0.5);
+  CHECK(r.graph(0, 3) == 0.0);
+  CHECK(r.graph.diagonal().isOnes());
+  CHECK_THROWS_WITH(adaptive_threshold(Eigen::MatrixXd::Identity(2, 2), 1.0, 5, false),
+                    Contains("n >= 3"));
+}
+
+TEST_CASE("graph diagnostics count edges, isolated nodes and components", "[analysis]") {
+  // Edges 0-1 (1), 1-2 (0.5), 3-4 (1); node 5 isolated; the diagonal is not an edge.
+  Eigen::MatrixXd w = Eigen::MatrixXd::Identity(6, 6);
+  w(0, 1) = w(1, 0) = 1.0;
+  w(1, 2) = w(2, 1) = 0.5;
+  w(3, 4) = w(4, 3) = 1.0;
+  const GraphDiagnostics g = graph_diagnostics(w);
+  CHECK(g.available);
+  CHECK(g.edges == 3);
+  CHECK(g.isolated == 1);
+  CHECK(g.components == 3);
+  const GraphDiagnostics empty = graph_diagnostics(Eigen::MatrixXd::Identity(4, 4));
+  CHECK(empty.edges == 0);
+  CHECK(empty.isolated == 4);
+  CHECK(empty.components == 4);
+  CHECK_THROWS_WITH(graph_diagnostics(Eigen::MatrixXd::Zero(2, 3)), Contains("square"));
+}

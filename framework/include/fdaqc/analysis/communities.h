@@ -34,13 +34,23 @@ Eigen::VectorXd generalized_erdos_numbers(const Eigen::MatrixXd& w, int root,
 
 /// GEN communities of the weighted undirected graph `w` (#n by n, symmetric, finite, ≥ 0;
 /// the diagonal is ignored; weights are doubles throughout, so 0.5 edges of a thresholded
-/// graph count as 0.5). Steps (SPEC §7): ε for every root; CUF(n): others reachable from n
-/// sorted by ε ascending (ties by index) s_0, s_1, ...; the first s_i (i ≥ 1) with
-/// deg(s_i) ≤ deg(s_{i-1}) (deg = number of neighbours), else s_0; communities = connected
-/// components of the n → CUF(n) friend paths; fracture repair: while some pair has
-/// k_gh > min(k_gg, k_hh), merge the pair maximising k_gh / max(n_g, n_h)² (k = CᵀWC, C the
-/// membership matrix, so k_gg counts each internal edge twice). Isolated nodes are singleton
+/// graph count as 0.5). Steps (docs/analysis.md "GEN", paper §3.3.2): ε for every root;
+/// CUF(n): the other nodes m of n's connected component sorted by ε_{n→m} ascending (n's own
+/// Erdős number with m as the root, as the authors' code does; ties by index) s_0, s_1, ...;
+/// the first s_i (i ≥ 1) with deg(s_i) ≤ deg(s_{i-1}) (deg = number of neighbours), else s_0;
+/// communities = connected components of the n → CUF(n) friend paths; fracture repair: while
+/// some pair has k_gh > min(k_gg, k_hh), merge the pair maximising k_gh / max(n_g, n_h)²
+/// (k_gh = total weight of the edges between g and h, k_gg = total weight of the edges inside
+/// g, each edge counted once, as the authors' code does). Isolated nodes are singleton
 /// communities, listed in `isolated`. Throws InputError on a bad matrix (names i,j).
 GenCommunities gen_communities(const Eigen::MatrixXd& w, const GenOptions& options = {});
+
+/// The fracture repair step of gen_communities() alone, on given communities (#n labels, any
+/// non-negative values) of the graph `w` (as for gen_communities()): while some pair has
+/// k_gh > min(k_gg, k_hh), merge the pair maximising k_gh / max(n_g, n_h)², each edge counted
+/// once. Returns labels numbered by first member; `merges` receives the number of merges.
+/// Throws InputError on a bad matrix or a label count other than n.
+std::vector<int> fracture_repair(const Eigen::MatrixXd& w, const std::vector<int>& communities,
+                                 int* merges = nullptr);
 
 }  // namespace fdaqc::analysis

@@ -3,6 +3,8 @@
 // median bandwidth, then the adaptive iterative thresholding of Choi et al. 2018.
 #include <Eigen/Core>
 
+#include "fdaqc/interfaces/clusterer.h"
+
 namespace fdaqc::analysis {
 
 /// Median of the off-diagonal entries of `d` (#n by n, n ≥ 2), each unordered pair once.
@@ -22,11 +24,18 @@ struct ThresholdResult {
 
 /// Adaptive thresholding (paper eqs. thresholding–sparseS_sym): θ_i = mean(W_i,:) +
 /// λ·std(W_i,:), S_ij = [W_ij ≥ θ_i], W̃ = (S + Sᵀ)/2, repeated on W̃ until it no longer changes
-/// or `max_iterations` passes. Convention (docs/analysis.md): mean and std are taken over the
-/// WHOLE row, diagonal included, and std is the sample std (divisor n-1), as MATLAB's
-/// mean/std in Choi et al.'s code. `w` is #n by n, n ≥ 2, finite and symmetric (InputError
-/// otherwise); λ finite; max_iterations ≥ 1.
+/// or `max_iterations` passes. Convention (docs/analysis.md): by default mean and std are
+/// taken over the WHOLE row, diagonal included (W_ii = 1 on the first pass), and std is the
+/// sample std (divisor n-1), as MATLAB's mean/std in Choi et al.'s code; with
+/// `include_diagonal` false they are taken over the n-1 off-diagonal entries (sample std,
+/// divisor n-2; n ≥ 3) and S_ii = 1 is kept. `w` is #n by n, n ≥ 2, finite and symmetric
+/// (InputError otherwise); λ finite; max_iterations ≥ 1.
 ThresholdResult adaptive_threshold(const Eigen::MatrixXd& w, double lambda = 1.0,
-                                   int max_iterations = 100);
+                                   int max_iterations = 100, bool include_diagonal = true);
+
+/// Edges, isolated nodes and connected components of the graph `w` (#n by n, symmetric; an
+/// edge is an off-diagonal entry > 0, each unordered pair once). threshold_passes is left 0.
+/// InputError if `w` is not square.
+GraphDiagnostics graph_diagnostics(const Eigen::MatrixXd& w);
 
 }  // namespace fdaqc::analysis

@@ -54,7 +54,22 @@ struct AnalysisOptions {
     v.field("permutations", permutations, "PERMANOVA permutations (0 = no test)",
             config::Range{0, 10000000});
     v.field("figures", figures, "write the β-sweep and MDS figures");
+    v.choice("nmi", nmi, "NMI normalisation: geometric (the paper's Table 1) or arithmetic",
+             {"geometric", "arithmetic"});
+    v.field("nested_loo", nested_loo,
+            "honest score of the β selection by nested leave-one-out (n sweeps of n-1)");
+    v.choice("non_bijective", non_bijective,
+             "maps left with flipped faces: keep (warn), exclude (drop specimens), fail",
+             {"keep", "exclude", "fail"});
+    v.field("mds_ids", mds_ids, "write the specimen ids next to the points of the MDS figure");
+    v.field("mds_hulls", mds_hulls, "draw the convex hull of each label in the MDS figure");
   }
+  // Clustering stage (docs/analysis.md).
+  std::string nmi = "geometric";     ///< NMI normalisation: geometric | arithmetic
+  bool nested_loo = true;            ///< nested leave-one-out score of the β selection
+  std::string non_bijective = "keep";  ///< maps with flipped faces: keep | exclude | fail
+  bool mds_ids = false;              ///< specimen ids in the MDS figure
+  bool mds_hulls = true;             ///< convex hull per label in the MDS figure
 };
 
 /// Options of the `map` task (paper §4.1): the FDA-QC map of one ordered pair.

@@ -7,11 +7,23 @@
 
 namespace fdaqc {
 
+/// The similarity graph a graph-based clusterer worked on (docs/analysis.md "Graph
+/// diagnostics"); `available` is false for a clusterer without a graph.
+struct GraphDiagnostics {
+  bool available = false;
+  int edges = 0;             ///< undirected edges with a positive weight (self-loops excluded)
+  int isolated = 0;          ///< nodes without any edge
+  int components = 0;        ///< connected components (isolated nodes count as one each)
+  int threshold_passes = 0;  ///< adaptive-thresholding passes (0 = no thresholding)
+  bool threshold_converged = true;
+};
+
 struct Clustering {
-  std::vector<int> labels;     ///< cluster of each specimen, 0-based, numbered by first member
+  std::vector<int> labels;  ///< cluster of each specimen, 0-based, numbered by first member
   int n_clusters = 0;
-  std::vector<int> singletons; ///< specimens that ended alone (e.g. isolated nodes)
-  std::string log;             ///< human-readable summary of what the method did
+  std::vector<int> singletons;  ///< specimens that ended alone (e.g. isolated nodes)
+  std::string log;              ///< human-readable summary of what the method did
+  GraphDiagnostics graph;       ///< the graph it clustered, when there is one
 };
 
 class Clusterer {
