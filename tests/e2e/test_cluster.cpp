@@ -181,3 +181,173 @@ TEST_CASE("fdaqc cluster on an analysis run's own matrices reproduces it byte fo
   const auto t = table(tmp.path() / "nopairs/scores.csv");
   CHECK(t.rows[0].fields[t.column("non_bijective_maps")] == "unknown");
 }
+
+TEST_CASE("fdaqc cluster: 23 + 5 groups and overlapping groups", "[e2e][cluster]") {
+  fdaqc::test::TempDir tmp("cluster_groups");
+  SECTION("23 + 5 separated: k = 2 recovers them; GEN's communities never mix them") {
+    write_inputs(groups({23, 5}, 10.0, 1.0), tmp.path());
+    const auto spectral = tmp.path() / "spectral", gen = tmp.path() / "gen";
+    auto r =
+        cluster(tmp.path(), spectral,
+                "--set clusterer.type=spectral clusterer.params.k=2 analysis.permutations=999");
+    INFO(r.output);
+    REQUIRE(r.exit_code == 0);
+    CHECK(score(spectral, "ari") == 1.0);
+    CHECK(score(spectral, "nested_loo_accuracy") == 1.0);
+    r = cluster(tmp.path(), gen);
+    INFO(r.output);
+    REQUIRE(r.exit_code == 0);
+    // Every community lies inside one group, so purity, the nested leave-one-out labels (majority
+    // of the specimen's community) and 1-NN are all right, whatever the number of communities.
+    CHECK(score(gen, "purity") == 1.0);
+    CHECK(score(gen, "nested_loo_accuracy") == 1.0);
+    CHECK(score(gen, "loo_1nn") == 1.0);
+    // PERMANOVA: no relabelling of 999 reaches the observed F (p = 1/1000).
+    const auto perm = table(spectral / "permanova.csv");
+    REQUIRE(perm.rows.size() == 3);
+    CHECK(perm.rows[0].fields[perm.column("p_value")] == "0.001");
+  }
+  SECTION("overlapping groups: no clusterer recovers them") {
+    // Group 0 on [0, 1.5), group 1 on [1, 2.5): four specimens of each share the overlap.
+    write_inputs(groups({12, 12}, 1.0, 1.5), tmp.path());
+    for (const char* type : {"gen_communities", "spectral"}) {
+      const auto out = tmp.path() / type;
+      const auto r = cluster(tmp.path(), out,
+                             std::string("--set clusterer.type=") + type +
+                                 (std::string(type) == "spectral" ? " clusterer.params.k=2" : ""));
+      INFO(type << "\n" << r.output);
+      REQUIRE(r.exit_code == 0);
+      CHECK(score(out, "ari") < 0.9);
+      CHECK(score(out, "purity") < 1.0);
+      CHECK(score(out, "loo_1nn") < 1.0);
+      // β* is the row of the largest ARI.
+      const auto sweep = table(out / "beta_sweep.csv");
+      double best = -1;
+      for (const auto& row : sweep.rows) best = std::max(best, std::stod(row.fields[3]));
+      CHECK(score(out, "ari") == best);
+    }
+  }
+}
+
+TEST_CASE("fdaqc cluster: one matrix, bad input, non-bijective maps, a nearly empty graph",
+          "[e2e][cluster]") {
+  using fdaqc::test::run_cli;
+  fdaqc::test::TempDir tmp("cluster_cases");
+  const Collection c = groups({12, 12, 12, 12}, 10.0, 1.0);
+  write_inputs(c, tmp.path());
+
+  SECTION("one matrix is clustered as it is") {
+    const auto out = tmp.path() / "one";
+    const auto r = run_cli("cluster " + q(tmp.path() / "boundary.csv") + " --labels " +
+                           q(tmp.path() / "labels.csv") + " --out " + q(out));
+    INFO(r.output);
+    REQUIRE(r.exit_code == 0);
+    CHECK(table(out / "beta_sweep.csv").rows.size() == 1);
+    CHECK(score(out, "beta_star") == 1.0);
+    CHECK(score(out, "ari") == 1.0);
+    CHECK(table(out / "permanova.csv").rows.size() == 1);
+    CHECK_FALSE(std::filesystem::exists(out / "matrices/boundary_normalised.csv"));
+    // D(β*) is the symmetrised input itself.
+    CHECK(slurp(out / "matrices/d_combined_best_beta.csv") == slurp(out / "matrices/boundary.csv"));
+  }
+
+  SECTION("bad input is an error naming the file and the specimen") {
+    {
+      std::ofstream l(tmp.path() / "short_labels.csv");
+      l << "id,label\ng0-0,group0\n";
+    }
+    auto r = run_cli("cluster " + q(tmp.path() / "boundary.csv") + " --labels " +
+                     q(tmp.path() / "short_labels.csv") + " --out " + q(tmp.path() / "bad"));
+    CHECK(r.exit_code == 1);
+    CHECK_THAT(r.output, Contains("short_labels.csv") && Contains("no label for specimen 'g0-1'"));
+    Collection fewer = c;
+    fewer.ids.pop_back();
+    fewer.labels.pop_back();
+    fewer.x.pop_back();
+    fdaqc::analysis::write_matrix_csv({fewer.ids, line_matrix(fewer, 2)}, tmp.path() / "small.csv");
+    r = run_cli("cluster " + q(tmp.path() / "boundary.csv") + " " + q(tmp.path() / "small.csv") +
+                " --labels " + q(tmp.path() / "labels.csv") + " --out " + q(tmp.path() / "bad2"));
+    CHECK(r.exit_code == 1);
+    CHECK_THAT(r.output, Contains("small.csv") && Contains("47 specimens"));
+  }
+
+  SECTION("non-bijective maps: keep warns, exclude drops specimens, fail stops") {
+    {
+      std::ofstream p(tmp.path() / "pairs.csv");
+      p << "i,j,source,target,flipped_faces\n"
+        << "0,1,g0-0,g0-1,3\n1,0,g0-1,g0-0,1\n12,24,g1-0,g2-0,2\n0,2,g0-0,g0-2,0\n";
+    }
+    const std::string pairs = " --pairs " + q(tmp.path() / "pairs.csv");
+    const auto keep = tmp.path() / "keep", exclude = tmp.path() / "exclude";
+    auto r = cluster(tmp.path(), keep, pairs);
+    INFO(r.output);
+    REQUIRE(r.exit_code == 0);
+    CHECK_THAT(r.output, Contains("warning: 3 of 2256 maps kept flipped faces"));
+    CHECK_THAT(slurp(keep / "warnings.txt"), Contains("3 of 2256 maps kept flipped faces"));
+    CHECK(score(keep, "non_bijective_maps") == 3);
+    CHECK(table(keep / "clusters.csv").rows.size() == 48);
+    // Flagged pairs {g0-0, g0-1} and {g1-0, g2-0}: the first specimen of each goes.
+    r = cluster(tmp.path(), exclude, pairs + " --set analysis.non_bijective=exclude");
+    INFO(r.output);
+    REQUIRE(r.exit_code == 0);
+    const auto t = table(exclude / "scores.csv");
+    CHECK(t.rows[0].fields[t.column("excluded_specimens")] == "g0-0;g1-0");
+    const auto clusters = table(exclude / "clusters.csv");
+    CHECK(clusters.rows.size() == 46);
+    CHECK(clusters.rows[0].fields[1] == "g0-1");
+    CHECK(score(exclude, "ari") == 1.0);
+    r = cluster(tmp.path(), tmp.path() / "fail", pairs + " --set analysis.non_bijective=fail");
+    CHECK(r.exit_code == 1);
+    CHECK_THAT(r.output, Contains("analysis.non_bijective = fail") && Contains("g0-0 -> g0-1"));
+  }
+
+  SECTION("a nearly empty thresholded graph is a warning that says what to try") {
+    // 28 points drawn from a 50-dimensional standard normal: the distances concentrate, the
+    // adaptive thresholding keeps few edges and leaves many nodes isolated (as on the shipped
+    // bee wings).
+    const int n = 28, dims = 50;
+    std::uint64_t state = 12345;
+    auto uniform = [&] {
+      state = state * 6364136223846793005ull + 1442695040888963407ull;
+      return (double((state >> 11) & ((1ull << 53) - 1)) + 0.5) / double(1ull << 53);
+    };
+    std::vector<std::vector<double>> p(n, std::vector<double>(dims));
+    for (auto& row : p)
+      for (auto& v : row) v = std::sqrt(-2 * std::log(uniform())) * std::cos(2 * M_PI * uniform());
+    Eigen::MatrixXd d = Eigen::MatrixXd::Zero(n, n);
+    std::vector<std::string> ids, labels;
+    for (int i = 0; i < n; ++i) {
+      ids.push_back("s" + std::to_string(i));
+      labels.push_back(i < 23 ? "A" : "B");
+      for (int j = 0; j < n; ++j) {
+        double s = 0;
+        for (int k = 0; k < dims; ++k) s += (p[i][k] - p[j][k]) * (p[i][k] - p[j][k]);
+        d(i, j) = std::sqrt(s);
+      }
+    }
+    const auto dir = tmp.path() / "sparse";
+    std::filesystem::create_directories(dir);
+    fdaqc::analysis::write_matrix_csv({ids, d}, dir / "boundary.csv");
+    fdaqc::analysis::write_matrix_csv({ids, d}, dir / "interior.csv");
+    {
+      std::ofstream l(dir / "labels.csv");
+      l << "id,label\n";
+      for (int i = 0; i < n; ++i) l << ids[i] << "," << labels[i] << "\n";
+    }
+    auto r = cluster(dir, dir / "gen", "--set analysis.nested_loo=false");
+    INFO(r.output);
+    REQUIRE(r.exit_code == 0);
+    CHECK_THAT(r.output, Contains("nearly empty") && Contains("clusterer.params.graph.lambda") &&
+                             Contains("clusterer.type=spectral"));
+    CHECK_THAT(slurp(dir / "gen/warnings.txt"), Contains("nearly empty"));
+    const double isolated = score(dir / "gen", "graph_isolated");
+    const double edges = score(dir / "gen", "graph_edges");
+    CHECK((4 * isolated >= n || 2 * edges < n));
+    // The advice works here: with λ = 0 the graph is no longer nearly empty.
+    r = cluster(dir, dir / "lambda0",
+                "--set analysis.nested_loo=false clusterer.params.graph.lambda=0");
+    REQUIRE(r.exit_code == 0);
+    CHECK_THAT(r.output, !Contains("nearly empty"));
+    CHECK(score(dir / "lambda0", "graph_isolated") == 0);
+  }
+}

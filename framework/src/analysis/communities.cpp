@@ -119,10 +119,11 @@ std::vector<int> repair(const std::vector<std::vector<Edge>>& adj, std::vector<i
   for (;;) {
     int bg = -1, bh = -1;
     double best = -1.0;
-    for (int g = 0; g < m; ++g) {
-      if (!alive[g]) continue;
-      for (int h = g + 1; h < m; ++h) {
-        if (!alive[h]) continue;
+    // Pairs in the authors' order (h ascending, then g < h ascending); the first maximum wins.
+    for (int h = 1; h < m; ++h) {
+      if (!alive[h]) continue;
+      for (int g = 0; g < h; ++g) {
+        if (!alive[g]) continue;
         if (!(k(g, h) > std::min(k(g, g), k(h, h)))) continue;
         const double size = double(std::max(members[g].size(), members[h].size()));
         const double score = k(g, h) / (size * size);

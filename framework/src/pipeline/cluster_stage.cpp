@@ -147,6 +147,9 @@ void write_mds_figure(const analysis::MdsResult& mds, const std::vector<std::str
   xy.col(0) = mds.coordinates.col(0);
   xy.col(1) = mds.coordinates.cols() > 1 ? Eigen::VectorXd(mds.coordinates.col(1))
                                          : Eigen::VectorXd::Zero(mds.coordinates.rows());
+  // Label names go just above the top vertex of their hull, drawn over the markers.
+  std::vector<std::pair<Vec2, std::string>> hull_names;
+  const double lift = 0.035 * std::max(1e-12, xy.col(1).maxCoeff() - xy.col(1).minCoeff());
   if (options.mds_hulls) {
     int n_labels = 0;
     for (int l : labels) n_labels = std::max(n_labels, l + 1);
@@ -163,8 +166,8 @@ void write_mds_figure(const analysis::MdsResult& mds, const std::vector<std::str
       if (hull.rows() >= 2 && static_cast<size_t>(l) < label_names.size()) {
         Eigen::Index top = 0;
         hull.col(1).maxCoeff(&top);
-        p.text(hull.row(top).transpose(), label_names[static_cast<size_t>(l)],
-               {.color = viz::colors::dark_grey});
+        hull_names.push_back(
+            {hull.row(top).transpose() + Vec2(0.0, lift), label_names[static_cast<size_t>(l)]});
       }
     }
   }
@@ -173,6 +176,7 @@ void write_mds_figure(const analysis::MdsResult& mds, const std::vector<std::str
   std::vector<std::string> cluster_names;
   for (int c = 0; c < n_clusters; ++c) cluster_names.push_back("cluster " + std::to_string(c));
   viz::scatter_by_category(p, xy, labels, clusters, label_names, cluster_names, "label", "cluster");
+  for (const auto& [at, name] : hull_names) p.text(at, name, {.color = viz::colors::dark_grey});
   if (options.mds_ids) p.labels(xy, ids, {.font_size = 9.0});
   fig.save_png_and_svg(stem);
 }
