@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <iostream>
 #include <map>
+#include <thread>
 
 #include "commands.h"
 #include "fdaqc/analysis/matrices.h"
@@ -125,6 +126,10 @@ void add_cluster_command(CLI::App& app) {
   cmd->add_option("--out", request.out, "Run folder")->required();
   cmd->add_option("--set", request.sets, "Override a config key: --set clusterer.type=spectral")
       ->take_all();
+  cmd->add_option("--threads", request.threads,
+                  "Worker threads of the nested leave-one-out (0 = all cores; default: the "
+                  "config's threads)")
+      ->check(CLI::Range(0, 1024));
   cmd->callback([] {
     const LoadedConfig loaded =
         config_path.empty()
@@ -155,12 +160,14 @@ void add_cluster_command(CLI::App& app) {
     Provenance provenance;
     provenance.command_line = command_line();
     provenance.seed = loaded.config.seed;
-    provenance.threads = 1;
+    int threads = request.threads >= 0 ? request.threads : loaded.config.threads;
+    if (threads == 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    provenance.threads = threads;
     provenance.extra_dependencies = {{"ceres", CERES_VERSION_STRING}};
     folder.start(provenance);
     try {
       run_cluster_stage(input, loaded.config.analysis, *pipeline.clusterer,
-                        loaded.config.clusterer.type, loaded.config.seed, folder);
+                        loaded.config.clusterer.type, loaded.config.seed, folder, threads);
     } catch (const std::exception& e) {
       folder.log(std::string("error: ") + e.what());
       folder.finish("failed");

@@ -2,8 +2,10 @@
 
 #include <cmath>
 #include <cstdio>
+#include <exception>
 #include <map>
 #include <sstream>
+#include <thread>
 
 #include "fdaqc/analysis/matrices.h"
 #include "fdaqc/analysis/scores.h"
@@ -90,7 +92,7 @@ BetaSweepResult beta_sweep(const Eigen::MatrixXd& fda_normalised,
 NestedLooResult nested_loo_beta(const Eigen::MatrixXd& fda_normalised,
                                 const Eigen::MatrixXd& qc_normalised, const Clusterer& clusterer,
                                 const std::vector<int>& labels, const BetaSweepResult& full,
-                                const BetaSweepOptions& options) {
+                                const BetaSweepOptions& options, int threads) {
   const Eigen::Index n = fda_normalised.rows();
   if (n < 3) throw InputError("nested_loo_beta: needs at least 3 specimens");
   const bool single = qc_normalised.size() == 0;
@@ -101,9 +103,8 @@ NestedLooResult nested_loo_beta(const Eigen::MatrixXd& fda_normalised,
   NestedLooResult r;
   r.beta.resize(n);
   r.predicted.resize(n);
-  r.by_neighbour.assign(n, false);
-  int correct = 0;
-  for (Eigen::Index i = 0; i < n; ++i) {
+  std::vector<char> alone(static_cast<size_t>(n), 0);
+  auto one = [&](Eigen::Index i) {
     std::vector<int> sub_labels;
     for (Eigen::Index j = 0; j < n; ++j)
       if (j != i) sub_labels.push_back(truth[j]);
@@ -128,10 +129,31 @@ NestedLooResult nested_loo_beta(const Eigen::MatrixXd& fda_normalised,
       if (!votes.empty() && (c[j] != c[i] || votes[truth[j]] != top)) continue;
       if (nearest < 0 || d(i, j) < d(i, nearest)) nearest = j;
     }
-    r.by_neighbour[i] = votes.empty();
+    alone[i] = votes.empty() ? 1 : 0;
     r.predicted[i] = truth[nearest];
-    if (r.predicted[i] == truth[i]) ++correct;
-  }
+  };
+  // Each specimen is independent (the clusterer is const and thread-safe): specimens are dealt
+  // to the workers round-robin, so the result does not depend on the thread count.
+  const int workers = std::max(1, std::min(threads, int(n)));
+  std::vector<std::exception_ptr> errors(static_cast<size_t>(n));
+  auto work = [&](int w) {
+    for (Eigen::Index i = w; i < n; i += workers) {
+      try {
+        one(i);
+      } catch (...) {
+        errors[i] = std::current_exception();
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int w = 1; w < workers; ++w) pool.emplace_back(work, w);
+  work(0);
+  for (auto& t : pool) t.join();
+  for (const auto& e : errors)
+    if (e) std::rethrow_exception(e);
+  int correct = 0;
+  for (Eigen::Index i = 0; i < n; ++i) correct += r.predicted[i] == truth[i] ? 1 : 0;
+  r.by_neighbour.assign(alone.begin(), alone.end());
   r.accuracy = double(correct) / double(n);
   r.ari = adjusted_rand_index(truth, r.predicted);
   return r;

@@ -4,6 +4,7 @@
 #include <map>
 #include <set>
 #include <sstream>
+#include <thread>
 
 #include "fdaqc/analysis/matrices.h"
 #include "fdaqc/config/yaml_fields.h"
@@ -91,8 +92,11 @@ void finish_analysis(const std::vector<Specimen>& specimens, const std::vector<P
   stage.interior = qc_dir;
   for (const auto& r : records)
     if (r.flipped_faces > 0) stage.non_bijective.emplace_back(r.i, r.j);
+  const int threads = loaded.config.threads > 0
+                          ? loaded.config.threads
+                          : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   run_cluster_stage(stage, loaded.config.analysis, *pipeline.clusterer,
-                    loaded.config.clusterer.type, loaded.config.seed, folder);
+                    loaded.config.clusterer.type, loaded.config.seed, folder, threads);
 }
 
 void run_analyze(const LoadedConfig& loaded, const ResolvedPipeline& pipeline,

@@ -199,7 +199,7 @@ void report_warning(RunFolder& folder, const std::string& text) {
 
 void run_cluster_stage(const ClusterStageInput& input, const AnalysisOptions& options,
                        const Clusterer& clusterer, const std::string& clusterer_name, int seed,
-                       RunFolder& folder) {
+                       RunFolder& folder, int threads) {
   const int n_all = static_cast<int>(input.ids.size());
   const bool single = input.interior.size() == 0;
   if (input.labels.size() != input.ids.size() || input.boundary.rows() != n_all ||
@@ -311,7 +311,8 @@ void run_cluster_stage(const ClusterStageInput& input, const AnalysisOptions& op
   analysis::NestedLooResult nested;
   const bool have_nested = options.nested_loo && n >= 3;
   if (have_nested)
-    nested = analysis::nested_loo_beta(fda_n, qc_n, clusterer, labels, sweep, sweep_options);
+    nested = analysis::nested_loo_beta(fda_n, qc_n, clusterer, labels, sweep, sweep_options,
+                                       std::max(1, threads));
 
   std::ostringstream clusters;
   clusters << "index,id,label,cluster,nested_beta,nested_predicted\n";

@@ -123,6 +123,10 @@ TEST_CASE("label-free and nested leave-one-out beta selections", "[analysis]") {
   CHECK(nested.ari == Approx(1.2 / 3.7));
   CHECK(std::none_of(nested.by_neighbour.begin(), nested.by_neighbour.end(),
                      [](bool b) { return b; }));
+  // Workers share the specimens; the answer does not depend on how many.
+  const auto threaded = nested_loo_beta(fda, qc, clusterer, truth, r, {}, 4);
+  CHECK(threaded.beta == nested.beta);
+  CHECK(threaded.predicted == nested.predicted);
   BetaSweepOptions coarse;
   coarse.steps = 4;
   CHECK_THROWS_AS(nested_loo_beta(fda, qc, clusterer, truth, r, coarse), InputError);

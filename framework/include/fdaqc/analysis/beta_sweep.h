@@ -64,12 +64,13 @@ struct NestedLooResult {
 /// picks β*_{-i}; the full collection is clustered at β*_{-i} (`full.clusterings`, label-free);
 /// i is predicted the majority label of the other members of its cluster (ties: the label of
 /// the nearest such member under D(β*_{-i})), or the label of its nearest specimen if it is
-/// alone. `full` must be beta_sweep() of the same inputs and options. Requires n ≥ 3
+/// alone. `full` must be beta_sweep() of the same inputs and options. `threads` workers (≥ 1)
+/// share the specimens; the result does not depend on their number. Requires n ≥ 3
 /// (InputError otherwise); whatever the clusterer throws on the n-1 subsets.
 NestedLooResult nested_loo_beta(const Eigen::MatrixXd& fda_normalised,
                                 const Eigen::MatrixXd& qc_normalised, const Clusterer& clusterer,
                                 const std::vector<int>& labels, const BetaSweepResult& full,
-                                const BetaSweepOptions& options = {});
+                                const BetaSweepOptions& options = {}, int threads = 1);
 
 /// Writes the table as CSV (header beta,n_clusters,n_singletons,ari,nmi,purity,loo_1nn,best,
 /// silhouette,graph_edges,graph_isolated,graph_components,threshold_passes; the graph columns
