@@ -104,6 +104,28 @@ NestedLooResult nested_loo_beta(const Eigen::MatrixXd& fda_normalised,
   r.beta.resize(n);
   r.predicted.resize(n);
   std::vector<char> alone(static_cast<size_t>(n), 0);
+  // Label of i from the clustering of row `row` of the full sweep: the majority label of the
+  // other members of its cluster (all specimens if i is alone); the nearest specimen carrying
+  // one of the candidate labels decides.
+  auto predict = [&](Eigen::Index i, int row, bool* is_alone) {
+    const Eigen::MatrixXd d =
+        single ? fda_normalised : fuse(fda_normalised, qc_normalised, full.rows[row].beta);
+    const std::vector<int>& c = full.clusterings[row].labels;
+    std::map<int, int> votes;
+    for (Eigen::Index j = 0; j < n; ++j)
+      if (j != i && c[j] == c[i]) ++votes[truth[j]];
+    int top = 0;
+    for (const auto& [label, count] : votes) top = std::max(top, count);
+    Eigen::Index nearest = -1;
+    for (Eigen::Index j = 0; j < n; ++j) {
+      if (j == i) continue;
+      if (!votes.empty() && (c[j] != c[i] || votes[truth[j]] != top)) continue;
+      if (nearest < 0 || d(i, j) < d(i, nearest)) nearest = j;
+    }
+    if (is_alone) *is_alone = votes.empty();
+    return truth[nearest];
+  };
+  r.in_sample_predicted.resize(n);
   auto one = [&](Eigen::Index i) {
     std::vector<int> sub_labels;
     for (Eigen::Index j = 0; j < n; ++j)
@@ -113,24 +135,10 @@ NestedLooResult nested_loo_beta(const Eigen::MatrixXd& fda_normalised,
                    clusterer, sub_labels, options);
     const int row = sub.best;  // same grid as `full`
     r.beta[i] = full.rows[row].beta;
-    const Eigen::MatrixXd d =
-        single ? fda_normalised : fuse(fda_normalised, qc_normalised, r.beta[i]);
-    const std::vector<int>& c = full.clusterings[row].labels;
-    std::map<int, int> votes;
-    for (Eigen::Index j = 0; j < n; ++j)
-      if (j != i && c[j] == c[i]) ++votes[truth[j]];
-    int top = 0;
-    for (const auto& [label, count] : votes) top = std::max(top, count);
-    // Candidates: the majority labels among the other members (all labels if i is alone);
-    // the nearest specimen carrying one of them decides.
-    Eigen::Index nearest = -1;
-    for (Eigen::Index j = 0; j < n; ++j) {
-      if (j == i) continue;
-      if (!votes.empty() && (c[j] != c[i] || votes[truth[j]] != top)) continue;
-      if (nearest < 0 || d(i, j) < d(i, nearest)) nearest = j;
-    }
-    alone[i] = votes.empty() ? 1 : 0;
-    r.predicted[i] = truth[nearest];
+    bool is_alone = false;
+    r.predicted[i] = predict(i, row, &is_alone);
+    alone[i] = is_alone ? 1 : 0;
+    r.in_sample_predicted[i] = predict(i, full.best, nullptr);
   };
   // Each specimen is independent (the clusterer is const and thread-safe): specimens are dealt
   // to the workers round-robin, so the result does not depend on the thread count.
@@ -151,8 +159,13 @@ NestedLooResult nested_loo_beta(const Eigen::MatrixXd& fda_normalised,
   for (auto& t : pool) t.join();
   for (const auto& e : errors)
     if (e) std::rethrow_exception(e);
-  int correct = 0;
-  for (Eigen::Index i = 0; i < n; ++i) correct += r.predicted[i] == truth[i] ? 1 : 0;
+  int correct = 0, in_sample = 0;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    correct += r.predicted[i] == truth[i] ? 1 : 0;
+    in_sample += r.in_sample_predicted[i] == truth[i] ? 1 : 0;
+  }
+  r.in_sample_accuracy = double(in_sample) / double(n);
+  r.in_sample_ari = adjusted_rand_index(truth, r.in_sample_predicted);
   r.by_neighbour.assign(alone.begin(), alone.end());
   r.accuracy = double(correct) / double(n);
   r.ari = adjusted_rand_index(truth, r.predicted);

@@ -353,7 +353,8 @@ void run_cluster_stage(const ClusterStageInput& input, const AnalysisOptions& op
   scores << "beta_star,n_clusters,n_singletons,ari,nmi,purity,loo_1nn,clusterer,nmi_normalisation,"
             "graph_edges,graph_isolated,graph_components,silhouette_beta,silhouette,"
             "silhouette_n_clusters,silhouette_ari,silhouette_nmi,silhouette_purity,"
-            "nested_loo_accuracy,nested_loo_ari,nested_beta_min,nested_beta_median,"
+            "vote_accuracy,vote_ari,nested_loo_accuracy,nested_loo_ari,nested_beta_min,nested_beta_"
+            "median,"
             "nested_beta_max,non_bijective_maps,non_bijective_policy,excluded_specimens\n";
   scores << num(best.beta) << "," << best.n_clusters << "," << best.n_singletons << ","
          << num(best.ari) << "," << num(best.nmi) << "," << num(best.purity) << ","
@@ -369,10 +370,11 @@ void run_cluster_stage(const ClusterStageInput& input, const AnalysisOptions& op
     std::sort(b.begin(), b.end());
     const double median =
         b.size() % 2 ? b[b.size() / 2] : 0.5 * (b[b.size() / 2 - 1] + b[b.size() / 2]);
-    scores << num(nested.accuracy) << "," << num(nested.ari) << "," << num(b.front()) << ","
+    scores << num(nested.in_sample_accuracy) << "," << num(nested.in_sample_ari) << ","
+           << num(nested.accuracy) << "," << num(nested.ari) << "," << num(b.front()) << ","
            << num(median) << "," << num(b.back());
   } else {
-    scores << ",,,,";
+    scores << ",,,,,,";
   }
   scores << "," << (input.non_bijective_known ? std::to_string(flagged) : "unknown") << ","
          << options.non_bijective << ",";

@@ -121,6 +121,10 @@ TEST_CASE("label-free and nested leave-one-out beta selections", "[analysis]") {
   CHECK(nested.predicted == std::vector<int>{0, 0, 0, 0, 1, 1});
   CHECK(nested.accuracy == Approx(5.0 / 6.0));
   CHECK(nested.ari == Approx(1.2 / 3.7));
+  // At the in-sample β* = 0.51 (chosen with every label) the clusters are T: every vote right.
+  CHECK(nested.in_sample_predicted == truth);
+  CHECK(nested.in_sample_accuracy == 1.0);
+  CHECK(nested.in_sample_ari == 1.0);
   CHECK(std::none_of(nested.by_neighbour.begin(), nested.by_neighbour.end(),
                      [](bool b) { return b; }));
   // Workers share the specimens; the answer does not depend on how many.

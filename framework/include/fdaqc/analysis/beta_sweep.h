@@ -58,6 +58,11 @@ struct NestedLooResult {
   std::vector<bool> by_neighbour;  ///< #n: i was alone in its cluster, so its 1-NN label is used
   double accuracy = 0.0;           ///< fraction of specimens whose label is predicted right
   double ari = 0.0;                ///< ARI of the predicted labels against the labels
+  /// The same prediction rule at the in-sample β* (chosen with every label, i's included): the
+  /// comparison that isolates what choosing β with i's own label is worth.
+  std::vector<int> in_sample_predicted;
+  double in_sample_accuracy = 0.0;
+  double in_sample_ari = 0.0;
 };
 
 /// For each specimen i: the sweep on the other n-1 specimens (their submatrices and labels)
