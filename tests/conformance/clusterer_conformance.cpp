@@ -110,3 +110,30 @@ TEST_CASE("clusterer options are strict and documented", "[clusterer]") {
   k0["k"] = 0;
   CHECK_THROWS_WITH(reg.create("spectral", k0), Contains("k"));
 }
+
+// Four separated groups of 12 (the paper's 4 × 12 layout): every clusterer recovers them, and a
+// clusterer that reports its graph reports a consistent one.
+TEST_CASE("every clusterer recovers 4 x 12 separated groups and reports its graph", "[clusterer]") {
+  std::vector<int> truth;
+  for (int g = 0; g < 4; ++g)
+    for (int k = 0; k < 12; ++k) truth.push_back(g);
+  const Eigen::MatrixXd d = test::planted_dissimilarity(truth);
+  const int n = int(truth.size());
+  for (const auto& name : builtin_registries().clusterers.names()) {
+    SECTION(name) {
+      const Clustering r = make(name, 4)->cluster(d);
+      INFO(name << ": " << r.log);
+      CHECK(analysis::adjusted_rand_index(truth, r.labels) == Approx(1.0));
+      if (r.graph.available) {
+        CHECK(r.graph.edges >= 0);
+        CHECK(r.graph.edges <= n * (n - 1) / 2);
+        CHECK(r.graph.isolated >= 0);
+        CHECK(r.graph.components >= 1);
+        CHECK(r.graph.isolated <= r.graph.components);
+        CHECK(r.graph.components <= n);
+        // A graph with c components has at least n - c edges.
+        CHECK(r.graph.edges >= n - r.graph.components);
+      }
+    }
+  }
+}
