@@ -65,11 +65,11 @@ struct AnalysisOptions {
     v.field("mds_hulls", mds_hulls, "draw the convex hull of each label in the MDS figure");
   }
   // Clustering stage (docs/analysis.md).
-  std::string nmi = "geometric";     ///< NMI normalisation: geometric | arithmetic
-  bool nested_loo = true;            ///< nested leave-one-out score of the β selection
+  std::string nmi = "geometric";       ///< NMI normalisation: geometric | arithmetic
+  bool nested_loo = true;              ///< nested leave-one-out score of the β selection
   std::string non_bijective = "keep";  ///< maps with flipped faces: keep | exclude | fail
-  bool mds_ids = false;              ///< specimen ids in the MDS figure
-  bool mds_hulls = true;             ///< convex hull per label in the MDS figure
+  bool mds_ids = false;                ///< specimen ids in the MDS figure
+  bool mds_hulls = true;               ///< convex hull per label in the MDS figure
 };
 
 /// Options of the `map` task (paper §4.1): the FDA-QC map of one ordered pair.
