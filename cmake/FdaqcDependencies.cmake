@@ -1,16 +1,46 @@
 # Finds every dependency; all come from Debian 12 packages (scripts/install-deps.sh).
-# Each imported target below is what the rest of the build links to.
+# Each imported target below is what the rest of the build links to; which module or plugin
+# uses which is in docs/dependencies.md. fdaqc_header_owner() names the headers each target
+# provides, for the module check (scripts/check_modules.sh).
 find_package(Threads REQUIRED)
+fdaqc_header_owner("^(thread|future)$" Threads::Threads)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+fdaqc_header_owner("^Eigen/" Eigen3::Eigen)
 find_package(yaml-cpp REQUIRED)
-find_package(Ceres REQUIRED)
+fdaqc_header_owner("^yaml-cpp/" yaml-cpp)
 find_package(OpenMesh REQUIRED)
+fdaqc_header_owner("^OpenMesh/" OpenMeshCore)
 find_package(CLI11 REQUIRED)
+fdaqc_header_owner("^CLI/" CLI11::CLI11)
 find_package(nlohmann_json REQUIRED)
+fdaqc_header_owner("^nlohmann/" nlohmann_json::nlohmann_json)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+fdaqc_header_owner("^cairo" PkgConfig::CAIRO)
 pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)
+fdaqc_header_owner("^png\\.h$" PkgConfig::PNG)
 pkg_check_modules(FFTW REQUIRED IMPORTED_TARGET fftw3)
+fdaqc_header_owner("^fftw3\\.h$" PkgConfig::FFTW)
+
+# Ceres is optional: only the ceres_continuous registrar uses it, and that plugin switches
+# itself off without it (plugins/CMakeLists.txt; `fdaqc plugins` then does not list it).
+find_package(Ceres QUIET)
+if(Ceres_FOUND)
+  fdaqc_header_owner("^ceres/" Ceres::ceres)
+else()
+  message(STATUS "Ceres not found (Debian package libceres-dev): the ceres_continuous "
+                 "registrar is not built")
+endif()
+
+# CGAL is required: both meshers (distmesh and cgal_delaunay, the default is distmesh) need its
+# constrained Delaunay triangulation, so a build without it could not mesh at all.
+find_package(CGAL QUIET)
+if(NOT CGAL_FOUND)
+  message(FATAL_ERROR "CGAL not found. Both meshers (distmesh, cgal_delaunay) need its "
+                      "constrained Delaunay triangulation. Install the Debian package "
+                      "libcgal-dev (scripts/install-deps.sh installs every dependency).")
+endif()
+fdaqc_header_owner("^CGAL/" CGAL::CGAL)
 
 # SuiteSparse 5.12 ships no CMake config for CHOLMOD.
 find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
@@ -19,6 +49,7 @@ find_library(SUITESPARSE_CONFIG_LIBRARY suitesparseconfig REQUIRED)
 add_library(fdaqc_cholmod INTERFACE)
 target_include_directories(fdaqc_cholmod SYSTEM INTERFACE ${CHOLMOD_INCLUDE_DIR})
 target_link_libraries(fdaqc_cholmod INTERFACE ${CHOLMOD_LIBRARY} ${SUITESPARSE_CONFIG_LIBRARY})
+fdaqc_header_owner("^cholmod" fdaqc_cholmod)
 
 # OpenCV: the split -dev packages (imgproc, imgcodecs) ship no OpenCVConfig.cmake.
 find_path(OPENCV_INCLUDE_DIR opencv2/imgproc.hpp PATH_SUFFIXES opencv4 REQUIRED)
@@ -29,10 +60,9 @@ endforeach()
 add_library(fdaqc_opencv INTERFACE)
 target_include_directories(fdaqc_opencv SYSTEM INTERFACE ${OPENCV_INCLUDE_DIR})
 target_link_libraries(fdaqc_opencv INTERFACE ${OPENCV_LIBRARIES})
-
-# CGAL is optional: the cgal mesher switches itself off without it.
-find_package(CGAL QUIET)
+fdaqc_header_owner("^opencv2/" fdaqc_opencv)
 
 if(FDAQC_BUILD_TESTS)
   find_package(Catch2 REQUIRED)
+  fdaqc_header_owner("^catch2/" Catch2::Catch2)
 endif()

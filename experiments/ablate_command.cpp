@@ -1,7 +1,5 @@
 // `fdaqc ablate CONFIG`: every variant of a grid over a base run config, one table and figure
 // (framework/include/fdaqc/pipeline/ablation.h has the schema).
-#include <ceres/version.h>
-
 #include <filesystem>
 #include <iostream>
 
@@ -58,7 +56,7 @@ void add_ablate_command(CLI::App& app) {
     request.threads = threads;
     request.provenance.command_line = command_line();
     request.provenance.threads = threads;
-    request.provenance.extra_dependencies = {{"ceres", CERES_VERSION_STRING}};
+    request.provenance.extra_dependencies = builtin_plugin_dependency_versions();
     const AblationResult result = run_ablation(config, registries, request);
     std::cout << result.rows.size() << " variants, " << result.failed << " failed, "
               << result.reused

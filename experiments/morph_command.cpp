@@ -8,7 +8,7 @@
 #include "fdaqc/config/yaml_fields.h"
 #include "fdaqc/core/errors.h"
 #include "fdaqc/io/dataset.h"
-#include "fdaqc/morph/morph_run.h"
+#include "fdaqc/pipeline/morph_run.h"
 #include "fdaqc/pipeline/resolve.h"
 #include "fdaqc/pipeline/run_folder.h"
 #include "plugins/register_builtin.h"
@@ -67,6 +67,7 @@ void add_morph_command(CLI::App& app) {
     provenance.command_line = command_line();
     provenance.seed = c.seed;
     provenance.threads = 1;
+    provenance.extra_dependencies = builtin_plugin_dependency_versions();
     folder.start(provenance);
     try {
       LbsSystems systems = make_lbs_systems(sa, *pipeline.beltrami_solver);

@@ -142,6 +142,7 @@ void add_map_command(CLI::App& app) {
     provenance.command_line = command_line();
     provenance.seed = c.seed;
     provenance.threads = 1;
+    provenance.extra_dependencies = builtin_plugin_dependency_versions();
     folder.start(provenance);
     // The same outputs as a `task: map` run config (pipeline/map_task.h).
     const MapTaskSummary s = map_specimens(loaded, pipeline, a, b, folder);

@@ -1,15 +1,13 @@
 #include "run_support.h"
 
-#include <ceres/version.h>
-
 #include <iostream>
 #include <thread>
 
 #include "fdaqc/core/errors.h"
-#include "fdaqc/morph/morph_run.h"
 #include "fdaqc/pipeline/analyze.h"
 #include "fdaqc/pipeline/inspect.h"
 #include "fdaqc/pipeline/map_task.h"
+#include "fdaqc/pipeline/morph_run.h"
 #include "fdaqc/pipeline/resolve.h"
 #include "fdaqc/pipeline/run_folder.h"
 #include "plugins/register_builtin.h"
@@ -73,7 +71,7 @@ std::filesystem::path execute_run(const LoadedConfig& loaded_in, const RunReques
   provenance.command_line = command_line();
   provenance.seed = loaded.config.seed;
   provenance.threads = threads;
-  provenance.extra_dependencies = {{"ceres", CERES_VERSION_STRING}};
+  provenance.extra_dependencies = builtin_plugin_dependency_versions();
   folder.start(provenance);
   try {
     const std::string& task = loaded.config.task;

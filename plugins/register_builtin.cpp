@@ -2,14 +2,14 @@
 
 // Plugin headers, one per plugin.
 // (registrars)
+#ifdef FDAQC_HAVE_CERES
 #include "plugins/registrars/ceres_continuous.h"
+#endif
 #include "plugins/registrars/full_dp.h"
 #include "plugins/registrars/shift_sparse_dp.h"
 // (meshers)
-#include "plugins/meshers/distmesh.h"
-#ifdef FDAQC_HAVE_CGAL
 #include "plugins/meshers/cgal_delaunay.h"
-#endif
+#include "plugins/meshers/distmesh.h"
 // (beltrami solvers)
 #include "plugins/beltrami/lbs_cholmod.h"
 #include "plugins/beltrami/lbs_iterative.h"
@@ -28,14 +28,14 @@ namespace fdaqc {
 
 void register_builtin(Registries& r) {
   // Registrars (SPEC §3.5).
+#ifdef FDAQC_HAVE_CERES  // optional: plugins/CMakeLists.txt builds it only with Ceres
   r.registrars.add<CeresContinuousRegistrar>("ceres_continuous", "DP result refined by L-BFGS on the exact inner product (theta, shift, warp)");
+#endif
   r.registrars.add<FullDpRegistrar>("full_dp", "DP at every seed + rotation refit (reference)");
   r.registrars.add<ShiftSparseDpRegistrar>("shift_sparse_dp", "rigid + sparse seeds + seed hill-climbing with strip DPs");
   // Meshers (SPEC §4).
-#ifdef FDAQC_HAVE_CGAL
   r.meshers.add<DistMesh>("distmesh", "Persson-Strang DistMesh, fixed outline and landmarks (paper)");
   r.meshers.add<CgalDelaunay>("cgal_delaunay", "CGAL Mesh_2 Delaunay refinement + Lloyd, outline kept");
-#endif
   // Beltrami solvers (SPEC §5).
   r.beltrami_solvers.add<LbsCholmod>("lbs_cholmod", "direct LBS, CHOLMOD LDL^T/LL^T, analysis cached");
   r.beltrami_solvers.add<LbsIterative>("lbs_iterative", "LBS by preconditioned CG, warm-started");
@@ -57,6 +57,15 @@ void register_builtin(Registries& r) {
   r.clusterers.add<SpectralClusterer>("spectral",
                                       "kernel + Ng-Jordan-Weiss spectral clustering, fixed k");
   (void)r;
+}
+
+std::vector<std::pair<std::string, std::string>> builtin_plugin_dependency_versions() {
+  std::vector<std::pair<std::string, std::string>> out = {
+      {"cholmod", LbsCholmod::library_version()}};
+#ifdef FDAQC_HAVE_CERES
+  out.emplace_back("ceres", CeresContinuousRegistrar::library_version());
+#endif
+  return out;
 }
 
 const Registries& builtin_registries() {

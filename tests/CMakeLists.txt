@@ -3,9 +3,25 @@
 file(GLOB_RECURSE FDAQC_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(fdaqc_tests ${FDAQC_TEST_SOURCES})
 target_include_directories(fdaqc_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(fdaqc_tests PRIVATE fdaqc_plugins Catch2::Catch2)
+# cairo: the viz tests read back the PNGs they draw.
+target_link_libraries(fdaqc_tests PRIVATE fdaqc_plugins Catch2::Catch2 PkgConfig::CAIRO
+                                           nlohmann_json::nlohmann_json)
 target_compile_definitions(fdaqc_tests PRIVATE
   FDAQC_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FDAQC_CLI="$<TARGET_FILE:fdaqc>")
+# Debug builds trap floating-point invalid, divide-by-zero and overflow in the test process
+# (tests/main.cpp, tests/fp_trap.h), so a NaN or inf produced by the code under test fails at
+# the operation that made it.
+if(FDAQC_FP_TRAP)
+  target_compile_definitions(fdaqc_tests PRIVATE $<$<CONFIG:Debug>:FDAQC_TRAP_FP=1>)
+endif()
 add_dependencies(fdaqc_tests fdaqc)
 include(Catch)
 catch_discover_tests(fdaqc_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} PROPERTIES TIMEOUT 900)
+
+# The module graph: no cycle, every #include of a module is a declared dependency with the
+# right visibility, every declared dependency is used, every source is in its module's list
+# (scripts/check_modules.sh). The second test proves the check fails on a broken graph.
+add_test(NAME module_graph
+  COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check_modules.sh ${CMAKE_BINARY_DIR}/fdaqc_modules.txt)
+add_test(NAME module_graph_rejects_violations
+  COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check_modules.sh --self-test)

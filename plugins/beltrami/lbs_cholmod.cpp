@@ -187,6 +187,11 @@ class CholmodSystem final : public BeltramiSystem {
 
 }  // namespace
 
+std::string LbsCholmod::library_version() {
+  return std::to_string(CHOLMOD_MAIN_VERSION) + "." + std::to_string(CHOLMOD_SUB_VERSION) + "." +
+         std::to_string(CHOLMOD_SUBSUB_VERSION);
+}
+
 LbsCholmod::LbsCholmod(const Options& options) : options_(options) {
   config::validate_options(options_, "lbs_cholmod");
 }

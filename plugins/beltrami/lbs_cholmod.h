@@ -34,6 +34,8 @@ class LbsCholmod final : public BeltramiSolver {
   };
 
   explicit LbsCholmod(const Options& options);
+  /// CHOLMOD's version ("major.minor.patch"), for provenance.json.
+  static std::string library_version();
   /// See BeltramiSolver::prepare. Throws InputError for bad indices, SolverError if CHOLMOD
   /// fails in the analysis.
   std::unique_ptr<BeltramiSystem> prepare(const TriMesh& mesh,

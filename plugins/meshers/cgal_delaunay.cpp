@@ -134,8 +134,6 @@ void mark_inside(const Cdt& cdt, SetInside set_inside) {
 
 namespace meshing {
 
-bool have_constrained_delaunay() { return true; }
-
 Eigen::Matrix<int, Eigen::Dynamic, 3> constrained_delaunay(const Points2& points, int n_boundary) {
   PlainCdt cdt;
   std::vector<PlainCdt::Vertex_handle> handles(static_cast<size_t>(points.rows()));

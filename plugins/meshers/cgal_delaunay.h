@@ -3,7 +3,6 @@
 // outline. The outline edges are constraints that are never split (Delaunay_mesher_no_edge_
 // refinement_2), so the mesh boundary is exactly the resampled outline; landmarks are inserted
 // vertices. Optional Lloyd optimisation (CGAL lloyd_optimize_mesh_2) moves only free vertices.
-// Only built with CGAL (the source file is dropped by CMake without it).
 #include "fdaqc/config/fields.h"
 #include "fdaqc/interfaces/mesher.h"
 

@@ -46,8 +46,6 @@ double min_angle_deg(const Points2& p, const Eigen::Matrix<int, Eigen::Dynamic, 
 
 DistMesh::DistMesh(const Options& options) : options_(options) {
   config::validate_options(options_, "distmesh");
-  if (!meshing::have_constrained_delaunay())
-    throw ConfigError("distmesh: built without CGAL (needed for the triangulation)");
 }
 
 MeshResult DistMesh::mesh(const ClosedCurve& boundary, const Points2& interior) const {

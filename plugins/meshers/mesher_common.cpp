@@ -174,12 +174,3 @@ MeshResult finish_mesh(Points2 vertices, Eigen::Matrix<int, Eigen::Dynamic, 3> f
 }
 
 }  // namespace fdaqc::meshing
-
-#ifndef FDAQC_HAVE_CGAL
-namespace fdaqc::meshing {
-bool have_constrained_delaunay() { return false; }
-Eigen::Matrix<int, Eigen::Dynamic, 3> constrained_delaunay(const Points2&, int) {
-  throw SolverError("mesher: built without CGAL; no constrained Delaunay triangulation");
-}
-}  // namespace fdaqc::meshing
-#endif

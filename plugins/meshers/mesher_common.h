@@ -21,9 +21,6 @@ double mean_edge_length(const Points2& polygon);
 /// the outline edges are not all edges of the result.
 Eigen::Matrix<int, Eigen::Dynamic, 3> constrained_delaunay(const Points2& points, int n_boundary);
 
-/// True when constrained_delaunay() is available (built with CGAL).
-bool have_constrained_delaunay();
-
 /// Splits every face whose three vertices are all fixed (indices < n_fixed: outline samples and
 /// landmarks) by inserting a free vertex on one of its interior edges (the edge and both faces
 /// next to it are split). The edge is the longest one whose other face has a free third vertex,

@@ -115,6 +115,8 @@ class NegativeInnerProduct final : public ceres::FirstOrderFunction {
 
 }  // namespace
 
+std::string CeresContinuousRegistrar::library_version() { return CERES_VERSION_STRING; }
+
 CeresContinuousRegistrar::CeresContinuousRegistrar(const Options& options) : options_(options) {
   if (options.initializer == "full_dp") {
     FullDpRegistrar::Options o;

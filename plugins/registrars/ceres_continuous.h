@@ -45,6 +45,8 @@ class CeresContinuousRegistrar : public CurveRegistrar {
   };
 
   explicit CeresContinuousRegistrar(const Options& options);
+  /// Ceres' version, for provenance.json.
+  static std::string library_version();
   ~CeresContinuousRegistrar() override;
   RegistrationResult register_pair(const SrvfCurve& source, const SrvfCurve& target) const override;
 

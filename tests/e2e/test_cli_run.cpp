@@ -65,7 +65,8 @@ TEST_CASE("CLI errors are one line with a non-zero exit code", "[e2e]") {
 
   r = run_cli("run '" + bad.string() + "' --set registrar.type=full_dp --set dataset.n_samples=x");
   CHECK(r.exit_code == 1);
-  CHECK_THAT(r.output, Contains("(--set)") && Contains("dataset.n_samples"));
+  CHECK_THAT(r.output,
+             Contains("--set dataset.n_samples=x: dataset.n_samples: expected an integer"));
 
   r = run_cli("frobnicate");
   CHECK(r.exit_code != 0);

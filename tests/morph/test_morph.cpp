@@ -9,7 +9,7 @@
 #include "fdaqc/core/errors.h"
 #include "fdaqc/io/dataset.h"
 #include "fdaqc/mesh/geometry.h"
-#include "fdaqc/morph/morph_pair.h"
+#include "fdaqc/pipeline/morph_pair.h"
 #include "fdaqc/pipeline/resolve.h"
 #include "fdaqc/qc/beltrami.h"
 #include "plugins/register_builtin.h"

@@ -9,20 +9,46 @@
 
 namespace fdaqc {
 
+namespace {
+
+// Tags every node of an override's value (keys too) with the override, so that an error in it
+// names `--set key=value` (config::location).
+void tag_tree(YAML::Node node, const std::string& tag) {
+  node.SetTag(tag);
+  if (node.IsSequence()) {
+    for (auto child : node) tag_tree(child, tag);
+  } else if (node.IsMap()) {
+    for (auto kv : node) {
+      tag_tree(kv.first, tag);
+      tag_tree(kv.second, tag);
+    }
+  }
+}
+
+// Tags the key node `key` of `map` (one that the override created).
+void tag_key(const YAML::Node& map, const std::string& key, const std::string& tag) {
+  for (auto kv : map)
+    if (kv.first.IsScalar() && kv.first.Scalar() == key) kv.first.SetTag(tag);
+}
+
+}  // namespace
+
 void apply_override(YAML::Node& root, const std::string& assignment) {
   const auto eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0)
     throw ConfigError("--set '" + assignment + "': expected key.path=value");
   const std::string path = assignment.substr(0, eq);
   const std::string text = assignment.substr(eq + 1);
+  const std::string tag = config::override_tag(assignment);
   YAML::Node value;
   try {
     value = YAML::Load(text);
-    // A plain scalar is rebuilt without a source mark so that errors say "(--set)".
+    // A plain scalar is rebuilt without the source mark of the override text.
     if (value.IsScalar()) value = YAML::Node(value.Scalar());
   } catch (const YAML::Exception& e) {
     throw ConfigError("--set '" + assignment + "': value is not valid YAML (" + e.msg + ")");
   }
+  tag_tree(value, tag);
   std::vector<std::string> parts;
   std::stringstream ss(path);
   for (std::string part; std::getline(ss, part, '.');) {
@@ -45,13 +71,25 @@ void apply_override(YAML::Node& root, const std::string& assignment) {
         throw ConfigError("--set '" + assignment + "': list index " + parts[i] + " out of range");
       next = cur[index];
     } else {
-      if (!cur[parts[i]] || cur[parts[i]].IsNull() || cur[parts[i]].IsScalar())
-        cur[parts[i]] = YAML::Node(YAML::NodeType::Map);
+      const YAML::Node existing = cur[parts[i]];
+      const bool created = !existing;
+      if (!existing || existing.IsNull() || existing.IsScalar()) {
+        YAML::Node map(YAML::NodeType::Map);
+        map.SetTag(tag);
+        // A plugin slot given by name (`registrar: full_dp`) keeps its plugin when the
+        // override sets its params: it becomes {type: full_dp, params: {...}}.
+        if (existing && existing.IsScalar() && parts[i + 1] == "params")
+          map["type"] = existing.Scalar();
+        cur[parts[i]] = map;
+      }
+      if (created) tag_key(cur, parts[i], tag);
       next = cur[parts[i]];
     }
     cur.reset(next);
   }
+  const bool created = cur.IsMap() && !cur[parts.back()];
   cur[parts.back()] = value;
+  if (created) tag_key(cur, parts.back(), tag);
 }
 
 LoadedConfig parse_run_config(const std::string& yaml_text, const std::string& file,
@@ -66,7 +104,7 @@ LoadedConfig parse_run_config(const std::string& yaml_text, const std::string& f
     throw ConfigError(s.str());
   }
   if (root && !root.IsNull() && !root.IsMap())
-    throw ConfigError(file + ": the top level of a run config must be a map");
+    config::fail(root, file, "", "the top level of a run config must be a map");
   for (const auto& o : overrides) apply_override(root, o);
   LoadedConfig loaded;
   loaded.file = file;

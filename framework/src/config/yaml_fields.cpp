@@ -2,53 +2,73 @@
 
 #include <algorithm>
 #include <cerrno>
-#include <charconv>
 #include <cmath>
 #include <cstdlib>
 #include <limits>
+#include <sstream>
 
 namespace fdaqc::config {
 
-bool Range::contains(double x) const {
-  if (min_open ? !(x > min) : !(x >= min)) return false;
-  if (max_open ? !(x < max) : !(x <= max)) return false;
-  return true;
-}
+namespace {
 
-std::string shortest_double(double value) {
-  char buf[64];
-  const auto res = std::to_chars(buf, buf + sizeof buf, value);
-  return std::string(buf, res.ptr);
-}
+const std::string kOverrideTagPrefix = "!fdaqc--set:";
 
-std::string Range::describe() const {
-  return std::string(min_open ? "(" : "[") + shortest_double(min) + ", " + shortest_double(max) +
-         (max_open ? ")" : "]");
-}
+}  // namespace
+
+std::string override_tag(const std::string& assignment) { return kOverrideTagPrefix + assignment; }
 
 std::string location(const YAML::Node& node, const std::string& file) {
-  if (node && node.Mark().line >= 0 && node.Mark().pos >= 0) {
-    std::ostringstream s;
-    s << file << ":" << node.Mark().line + 1 << ":" << node.Mark().column + 1;
-    return s.str();
+  if (!node.IsDefined()) return file;
+  const std::string& tag = node.Tag();
+  if (tag.compare(0, kOverrideTagPrefix.size(), kOverrideTagPrefix) == 0)
+    return "--set " + tag.substr(kOverrideTagPrefix.size());
+  const YAML::Mark mark = node.Mark();
+  if (mark.is_null() || mark.line < 0 || mark.pos < 0) return file;
+  std::ostringstream s;
+  s << file << ":" << mark.line + 1 << ":" << mark.column + 1;
+  return s.str();
+}
+
+YAML::Node find_path(const YAML::Node& map, const std::string& path) {
+  YAML::Node cur = map;
+  std::stringstream parts(path);
+  for (std::string part; std::getline(parts, part, '.');) {
+    if (!cur.IsMap()) return YAML::Node(YAML::NodeType::Undefined);
+    const YAML::Node& map_node = cur;  // const lookup: never inserts the key
+    const YAML::Node next = map_node[part];
+    if (!next) return YAML::Node(YAML::NodeType::Undefined);
+    cur.reset(next);
   }
-  return file + " (--set)";
+  return cur;
+}
+
+YAML::Node plain_copy(const YAML::Node& node) {
+  switch (node.Type()) {
+    case YAML::NodeType::Scalar:
+      return YAML::Node(node.Scalar());
+    case YAML::NodeType::Sequence: {
+      YAML::Node out(YAML::NodeType::Sequence);
+      for (const auto& x : node) out.push_back(plain_copy(x));
+      out.SetStyle(node.Style());
+      return out;
+    }
+    case YAML::NodeType::Map: {
+      YAML::Node out(YAML::NodeType::Map);
+      for (const auto& kv : node) out[plain_copy(kv.first)] = plain_copy(kv.second);
+      out.SetStyle(node.Style());
+      return out;
+    }
+    case YAML::NodeType::Null:
+      return YAML::Node(YAML::NodeType::Null);
+    default:
+      return YAML::Node();
+  }
 }
 
 void fail(const YAML::Node& node, const std::string& file, const std::string& key_path,
           const std::string& message) {
   throw ConfigError(location(node, file) + ": " + (key_path.empty() ? "" : key_path + ": ") +
                     message);
-}
-
-std::string join_key(const std::string& prefix, const std::string& name) {
-  return prefix.empty() ? name : prefix + "." + name;
-}
-
-std::string join_choices(const std::vector<std::string>& choices) {
-  std::string out;
-  for (size_t i = 0; i < choices.size(); ++i) out += (i ? ", " : "") + choices[i];
-  return out.empty() ? "(none)" : out;
 }
 
 namespace {
@@ -139,7 +159,9 @@ void read_scalar(const YAML::Node& node, const std::string& file, const std::str
       read_scalar(node["type"], file, join_key(key, "type"), out.type);
     else if (out.type.empty())
       fail(node, file, key, "missing 'type' (the plugin name)");
-    out.params = node["params"] ? YAML::Clone(node["params"]) : YAML::Node();
+    // The params node itself (not a copy, which would lose the source marks): the plugin's
+    // options are read from it later and their errors point into the file.
+    out.params = node["params"] ? node["params"] : YAML::Node();
     if (out.params && !out.params.IsNull() && !out.params.IsMap())
       fail(node["params"], file, join_key(key, "params"), "expected a map of options");
   } else {
@@ -163,7 +185,7 @@ void read_scalar(const YAML::Node& node, const std::string& file, const std::str
 YAML::Node slot_to_yaml(const PluginSlot& slot) {
   YAML::Node n(YAML::NodeType::Map);
   n["type"] = slot.type;
-  n["params"] = slot.params && !slot.params.IsNull() ? YAML::Clone(slot.params)
+  n["params"] = slot.params && !slot.params.IsNull() ? plain_copy(slot.params)
                                                      : YAML::Node(YAML::NodeType::Map);
   return n;
 }
@@ -197,13 +219,6 @@ void YamlReader::finish() const {
            "unknown key; valid keys here: " + join_choices(valid));
     }
   }
-}
-
-void RangeChecker::choice(const char* name, std::string& value, const char*,
-                          const std::vector<std::string>& choices) {
-  if (std::find(choices.begin(), choices.end(), value) == choices.end())
-    throw ConfigError(join_key(prefix_, name) + ": '" + value +
-                      "' is not allowed; valid choices: " + join_choices(choices));
 }
 
 }  // namespace fdaqc::config

@@ -3,7 +3,7 @@
 #include <string>
 
 #include "fdaqc/core/errors.h"
-#include "fdaqc/interfaces/curve_registrar.h"
+#include "fdaqc/curve/registration_result.h"
 
 namespace fdaqc {
 

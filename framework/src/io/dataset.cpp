@@ -4,8 +4,8 @@
 #include <map>
 #include <sstream>
 
-#include "fdaqc/config/yaml_fields.h"
 #include "fdaqc/core/errors.h"
+#include "fdaqc/core/options.h"
 #include "fdaqc/io/csv.h"
 #include "fdaqc/io/efd.h"
 #include "fdaqc/io/identifly.h"

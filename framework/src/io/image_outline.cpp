@@ -7,8 +7,8 @@
 #include <sstream>
 #include <vector>
 
-#include "fdaqc/config/yaml_fields.h"
 #include "fdaqc/core/errors.h"
+#include "fdaqc/core/options.h"
 
 namespace fdaqc::io {
 

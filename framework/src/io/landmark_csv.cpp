@@ -7,9 +7,9 @@
 #include <optional>
 #include <sstream>
 
-#include "fdaqc/config/yaml_fields.h"
 #include "fdaqc/core/atomic_file.h"
 #include "fdaqc/core/errors.h"
+#include "fdaqc/core/options.h"
 #include "fdaqc/io/csv.h"
 #include "io_util.h"
 

@@ -6,9 +6,9 @@
 #include <limits>
 #include <sstream>
 
-#include "fdaqc/config/yaml_fields.h"
 #include "fdaqc/core/atomic_file.h"
 #include "fdaqc/core/errors.h"
+#include "fdaqc/core/options.h"
 #include "io_util.h"
 
 namespace fdaqc::io {

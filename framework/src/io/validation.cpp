@@ -5,8 +5,8 @@
 #include <limits>
 #include <sstream>
 
-#include "fdaqc/config/yaml_fields.h"
 #include "fdaqc/core/errors.h"
+#include "fdaqc/core/options.h"
 
 namespace fdaqc::io {
 

@@ -1,7 +1,6 @@
 #include "fdaqc/pipeline/run_folder.h"
 
 #include <cairo.h>
-#include <cholmod.h>
 #include <fftw3.h>
 #include <png.h>
 
@@ -35,7 +34,6 @@ std::vector<std::pair<std::string, std::string>> framework_dependency_versions()
   };
   return {
       {"eigen", v3(EIGEN_WORLD_VERSION, EIGEN_MAJOR_VERSION, EIGEN_MINOR_VERSION)},
-      {"cholmod", v3(CHOLMOD_MAIN_VERSION, CHOLMOD_SUB_VERSION, CHOLMOD_SUBSUB_VERSION)},
       {"opencv", CV_VERSION},
       {"cairo", cairo_version_string()},
       {"libpng", png_get_libpng_ver(nullptr)},

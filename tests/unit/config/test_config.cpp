@@ -16,12 +16,27 @@ struct Inner {
   }
 };
 
+// A nested struct with a cross-field check that names its field.
+struct Bounds {
+  double lo = 0.0;
+  double hi = 1.0;
+  template <class V>
+  void visit(V& v) {
+    v.field("lo", lo, "lower bound");
+    v.field("hi", hi, "upper bound");
+  }
+  void validate() const {
+    if (hi < lo) throw fdaqc::config::FieldError("hi", "must not be below lo");
+  }
+};
+
 struct ToyOptions {
   int neighbourhood = 7;
   bool refit = true;
   std::string mode = "auto";
   std::vector<double> weights{1.0, 2.0};
   Inner inner;
+  Bounds bounds;
   template <class V>
   void visit(V& v) {
     v.field("neighbourhood", neighbourhood, "DP steps", fdaqc::config::Range{1, 20});
@@ -29,9 +44,12 @@ struct ToyOptions {
     v.choice("mode", mode, "mode", {"auto", "simplicial", "supernodal"});
     v.field("weights", weights, "weights");
     v.field("inner", inner, "nested options");
+    v.field("bounds", bounds, "nested options with a cross-field check");
   }
   void validate() const {
-    if (weights.size() != 2) throw fdaqc::ConfigError("weights must have 2 entries");
+    if (weights.size() != 2) throw fdaqc::config::FieldError("weights", "must have 2 entries");
+    // A check of several fields that names none of them: reported at the options map.
+    if (mode == "simplicial" && !refit) throw fdaqc::ConfigError("mode simplicial needs refit");
   }
 };
 
@@ -89,7 +107,8 @@ TEST_CASE("config errors name file, line, key path and valid choices", "[config]
   CHECK_THAT(error_of("inner: {tolerance: 0}\n"),
              Contains("registrar.params.inner.tolerance") && Contains("(0, 1]"));
   CHECK_THAT(error_of("inner: {tol: 1}\n"), Contains("registrar.params.inner.tol"));
-  CHECK_THAT(error_of("weights: [1, 2, 3]\n"), Contains("weights must have 2 entries"));
+  CHECK(error_of("neighbourhood: 4\nweights: [1, 2, 3]\n") ==
+        "toy.yaml:2:10: registrar.params.weights: must have 2 entries");
   CHECK_THAT(error_of("[1, 2]\n"), Contains("expected a map"));
   CHECK_THAT(error_of("inner: {tolerance: .nan}\n"), Contains("expected a finite number"));
 }
@@ -111,7 +130,7 @@ TEST_CASE("write then read reproduces the options exactly", "[config]") {
 
 TEST_CASE("field docs list every field with its default", "[config]") {
   const auto docs = fdaqc::config::describe_options<ToyOptions>();
-  REQUIRE(docs.size() == 5);
+  REQUIRE(docs.size() == 7);
   CHECK(docs[0].name == "neighbourhood");
   CHECK(docs[0].default_value == "7");
   CHECK(docs[0].allowed == "[1, 20]");
@@ -155,9 +174,6 @@ TEST_CASE("run config: --set overrides and strict top level", "[config]") {
                     Contains("run.yaml:1:7") && Contains("task") && Contains("analyze"));
   CHECK_THROWS_WITH(fdaqc::parse_run_config("dataset: {n_sample: 3}\n", "run.yaml", "/", {}),
                     Contains("dataset.n_sample") && Contains("unknown key"));
-  CHECK_THROWS_WITH(
-      fdaqc::parse_run_config("", "run.yaml", "/", {"dataset.n_samples=8"}),
-      Contains("(--set)") && Contains("dataset.n_samples") && Contains("[16, 20000]"));
   CHECK_THROWS_WITH(fdaqc::parse_run_config("", "run.yaml", "/", {"novalue"}),
                     Contains("expected key.path=value"));
   CHECK_THROWS_WITH(fdaqc::parse_run_config("a: [1,\n", "bad.yaml", "/", {}),
@@ -174,4 +190,154 @@ TEST_CASE("run config: --set overrides and strict top level", "[config]") {
   CHECK(defaulted.config.registrar.params["max_step"].as<int>() == 4);
   CHECK_THROWS_WITH(fdaqc::parse_run_config("metrics:\n  - {params: {}}\n", "r.yaml", "/", {}),
                     Contains("metrics[0]") && Contains("missing 'type'"));
+}
+
+namespace {
+
+// The message of the ConfigError that `f` throws ("" if none).
+template <class F>
+std::string config_error(F&& f) {
+  try {
+    f();
+  } catch (const fdaqc::ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+fdaqc::Registry<Toy> toy_registry(const std::string& family) {
+  fdaqc::Registry<Toy> registry(family);
+  registry.add<ToyPlugin>("toy", "a toy plugin");
+  return registry;
+}
+
+// Loads `text` as run.yaml with `overrides` and builds its registrar from the toy registry.
+std::string registrar_error(const std::string& text, const std::vector<std::string>& overrides) {
+  const auto registry = toy_registry("registrar");
+  return config_error([&] {
+    const auto loaded = fdaqc::parse_run_config(text, "run.yaml", "/", overrides);
+    registry.create(loaded.config.registrar, loaded.file);
+  });
+}
+
+}  // namespace
+
+TEST_CASE("plugin parameter errors name the line and column of the value in the file", "[config]") {
+  // Columns are 1-based: "    neighbourhood: " is 19 characters, so the value is at column 20.
+  CHECK(registrar_error("task: inspect\nregistrar:\n  type: toy\n  params:\n"
+                        "    neighbourhood: 40\n",
+                        {}) ==
+        "run.yaml:5:20: registrar.params.neighbourhood: value 40 is outside the allowed range "
+        "[1, 20]");
+  CHECK_THAT(registrar_error("registrar:\n  type: toy\n  params:\n    neighbourhod: 3\n", {}),
+             Catch::Matchers::StartsWith(
+                 "run.yaml:4:5: registrar.params.neighbourhod: unknown key; valid keys here: "));
+  CHECK(registrar_error("registrar:\n  type: toy\n  params:\n    inner: {tolerance: 0}\n", {}) ==
+        "run.yaml:4:24: registrar.params.inner.tolerance: value 0 is outside the allowed range "
+        "(0, 1]");
+  CHECK(registrar_error("registrar:\n  type: toy\n  params: {mode: fast}\n", {}) ==
+        "run.yaml:3:18: registrar.params.mode: 'fast' is not allowed; valid choices: auto, "
+        "simplicial, supernodal");
+  CHECK(registrar_error("registrar:\n  type: toy\n  params: {refit: maybe}\n", {}) ==
+        "run.yaml:3:19: registrar.params.refit: expected true or false, got 'maybe'");
+  // An extra metric (a list entry) too.
+  const auto metrics = toy_registry("metric");
+  const std::string metric_error = config_error([&] {
+    const auto loaded = fdaqc::parse_run_config(
+        "task: analyze\nmetrics:\n  - {type: toy, params: {neighbourhood: 0}}\n", "run.yaml", "/",
+        {});
+    metrics.create(loaded.config.metrics.at(0), loaded.file);
+  });
+  CHECK(metric_error ==
+        "run.yaml:3:41: metrics[0].params.neighbourhood: value 0 is outside the allowed range "
+        "[1, 20]");
+}
+
+TEST_CASE("validate() failures name the field's line and column, or the options map", "[config]") {
+  // FieldError("weights", ...) from validate(): the position of the weights value.
+  CHECK(registrar_error("registrar:\n  type: toy\n  params:\n    weights: [1, 2, 3]\n", {}) ==
+        "run.yaml:4:14: registrar.params.weights: must have 2 entries");
+  // A nested struct's validate() runs too, and its FieldError points into the nested map.
+  CHECK(error_of("bounds: {lo: 2, hi: 1}\n") ==
+        "toy.yaml:1:21: registrar.params.bounds.hi: must not be below lo");
+  // A plain ConfigError names no field: reported at the options map ("  params: " is 10 wide).
+  CHECK(registrar_error("registrar:\n  type: toy\n  params: {refit: false, mode: simplicial}\n",
+                        {}) == "run.yaml:3:11: registrar.params: mode simplicial needs refit");
+  // Options built in code: validate_options() gives the key path of the field.
+  ToyOptions o;
+  o.bounds.lo = 2.0;
+  CHECK(config_error([&] { fdaqc::config::validate_options(o, "registrar"); }) ==
+        "registrar.bounds.hi: must not be below lo");
+  o.bounds.lo = 0.0;
+  o.weights = {1.0};
+  CHECK(config_error([&] { fdaqc::config::validate_options(o, "registrar"); }) ==
+        "registrar.weights: must have 2 entries");
+  o.weights = {1.0, 2.0};
+  o.neighbourhood = 0;
+  CHECK(config_error([&] { fdaqc::config::validate_options(o, "registrar"); }) ==
+        "registrar.neighbourhood: value 0 is outside the allowed range [1, 20]");
+}
+
+TEST_CASE("errors in --set overrides name the override, not a file position", "[config]") {
+  using Catch::Matchers::StartsWith;
+  auto run_error = [](const std::string& text, const std::vector<std::string>& overrides) {
+    return config_error([&] { fdaqc::parse_run_config(text, "run.yaml", "/", overrides); });
+  };
+  const std::string range = "dataset.n_samples: value 8 is outside the allowed range [16, 20000]";
+  CHECK(run_error("", {"dataset.n_samples=8"}) == "--set dataset.n_samples=8: " + range);
+  // The override replaces a value of the file: the override is named, not line 3.
+  CHECK(run_error("task: analyze\ndataset:\n  n_samples: 100\n", {"dataset.n_samples=8"}) ==
+        "--set dataset.n_samples=8: " + range);
+  CHECK(run_error("", {"threads=x"}) == "--set threads=x: threads: expected an integer, got 'x'");
+  CHECK_THAT(run_error("", {"task=analyse"}),
+             StartsWith("--set task=analyse: task: 'analyse' is not allowed; valid choices: "));
+  // A key the override creates: an unknown key is the override's, also below a new map.
+  CHECK_THAT(run_error("task: analyze\n", {"treads=2"}),
+             StartsWith("--set treads=2: treads: unknown key; valid keys here: "));
+  CHECK_THAT(run_error("", {"dataset.n_sampels=300"}),
+             StartsWith("--set dataset.n_sampels=300: dataset.n_sampels: unknown key"));
+  CHECK_THAT(run_error("", {"dataset.loading.image={treshold: 3}"}),
+             StartsWith("--set dataset.loading.image={treshold: 3}: "
+                        "dataset.loading.image.treshold: unknown key"));
+  // Other keys still point into the file when overrides are given.
+  CHECK_THAT(run_error("threads: 2\ntask: analyse\n", {"dataset.n_samples=300"}),
+             StartsWith("run.yaml:2:7: task: 'analyse' is not allowed"));
+  // Plugin slots: type and params from --set, a whole params map from --set.
+  CHECK_THAT(registrar_error("task: inspect\n", {"registrar.type=tyo"}),
+             StartsWith("--set registrar.type=tyo: registrar.type: unknown registrar 'tyo'"));
+  CHECK(registrar_error("registrar: {type: toy}\n", {"registrar.params.neighbourhood=40"}) ==
+        "--set registrar.params.neighbourhood=40: registrar.params.neighbourhood: value 40 is "
+        "outside the allowed range [1, 20]");
+  // A slot given by name keeps its plugin when --set sets its params.
+  CHECK(registrar_error("registrar: toy\n", {"registrar.params={neighbourhood: 40}"}) ==
+        "--set registrar.params={neighbourhood: 40}: registrar.params.neighbourhood: value 40 "
+        "is outside the allowed range [1, 20]");
+  CHECK_THAT(registrar_error("registrar: {type: toy, params: {refit: true}}\n",
+                             {"registrar.params.neighbourhod=4"}),
+             StartsWith("--set registrar.params.neighbourhod=4: "
+                        "registrar.params.neighbourhod: unknown key"));
+  // A list entry addressed by index.
+  const auto metrics = toy_registry("metric");
+  CHECK_THAT(config_error([&] {
+               const auto loaded =
+                   fdaqc::parse_run_config("metrics:\n  - {type: toy}\n", "run.yaml", "/",
+                                           {"metrics.0.params.neighbourhood=99"});
+               metrics.create(loaded.config.metrics.at(0), loaded.file);
+             }),
+             StartsWith("--set metrics.0.params.neighbourhood=99: "
+                        "metrics[0].params.neighbourhood: value 99 is outside"));
+}
+
+TEST_CASE("run config: the top level and the resolved config", "[config]") {
+  CHECK(config_error([] { fdaqc::parse_run_config("[1, 2]\n", "run.yaml", "/", {}); }) ==
+        "run.yaml:1:1: the top level of a run config must be a map");
+  // Override tags stay out of what is written back.
+  const auto loaded =
+      fdaqc::parse_run_config("registrar: toy\n", "run.yaml", "/",
+                              {"registrar.params={neighbourhood: 4}", "dataset.n_samples=300"});
+  const std::string written = YAML::Dump(fdaqc::config::write_options(loaded.config));
+  CHECK_THAT(written, Catch::Matchers::Contains("neighbourhood: 4") &&
+                          Catch::Matchers::Contains("n_samples: 300"));
+  CHECK_THAT(written, !Catch::Matchers::Contains("--set") && !Catch::Matchers::Contains("!"));
+  CHECK(loaded.config.registrar.type == "toy");
 }

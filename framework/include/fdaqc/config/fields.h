@@ -14,21 +14,16 @@
 //
 // Supported field types: bool, int, double, std::string, std::vector<double>,
 // std::vector<std::string>, and nested structs that have visit().
+//
+// Range and the check of options built in code (validate_options) are in core/options.h, so
+// that modules below config (io) can declare options without depending on YAML.
 #include <optional>
 #include <string>
 #include <vector>
 
-namespace fdaqc::config {
+#include "fdaqc/core/options.h"
 
-/// Closed interval [min, max] a numeric field must lie in (open ends by flag).
-struct Range {
-  double min;
-  double max;
-  bool min_open = false;
-  bool max_open = false;
-  bool contains(double x) const;
-  std::string describe() const;  ///< e.g. "[1, 20]" or "(0, 1)"
-};
+namespace fdaqc::config {
 
 /// Help text of one field, produced from the same visit() that reads YAML.
 struct FieldDoc {

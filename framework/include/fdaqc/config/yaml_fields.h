@@ -1,7 +1,9 @@
 #pragma once
 // Strict YAML ⇄ options structs through their visit() field list (see config/fields.h).
 // Reading is strict both ways: unknown keys, wrong types and out-of-range values are
-// ConfigErrors that name the file, line, column, key path and the valid choices.
+// ConfigErrors that name the file, line, column, key path and the valid choices. A value that
+// came from a `--set key=value` override (apply_override) is named by that override instead
+// of a file position: its nodes carry the tag override_tag(assignment).
 #include <set>
 #include <sstream>
 #include <string>
@@ -16,13 +18,19 @@
 
 namespace fdaqc::config {
 
-/// Where a YAML node came from: "file:line:col", or "file (--set)" for nodes without a mark.
+/// Where a YAML node came from: "--set key=value" for a node of an override (tagged by
+/// apply_override), else "file:line:col" from the node's source mark, else `file` alone (a
+/// node built in code has no mark).
 std::string location(const YAML::Node& node, const std::string& file);
+/// The tag apply_override puts on the nodes of the override `assignment` ("key.path=value").
+std::string override_tag(const std::string& assignment);
+/// The node at the dotted `path` below `map` ("inner.tolerance"), or an undefined node.
+YAML::Node find_path(const YAML::Node& map, const std::string& path);
+/// A deep copy without source marks or override tags (for output).
+YAML::Node plain_copy(const YAML::Node& node);
 /// Throws ConfigError "<location>: <key_path>: <message>".
 [[noreturn]] void fail(const YAML::Node& node, const std::string& file, const std::string& key_path,
                        const std::string& message);
-std::string join_key(const std::string& prefix, const std::string& name);
-std::string join_choices(const std::vector<std::string>& choices);
 
 // Scalar conversions with strict type checks (throw ConfigError naming the key).
 void read_scalar(const YAML::Node& node, const std::string& file, const std::string& key,
@@ -42,26 +50,6 @@ void read_scalar(const YAML::Node& node, const std::string& file, const std::str
 void read_scalar(const YAML::Node& node, const std::string& file, const std::string& key,
                  std::vector<PluginSlot>& out);
 YAML::Node slot_to_yaml(const PluginSlot& slot);
-/// Shortest decimal text that reads back to exactly `value` (std::to_chars).
-std::string shortest_double(double value);
-
-template <class T>
-struct HasVisit {
-  template <class U>
-  static auto test(int) -> decltype(&U::template visit<struct ProbeVisitor>, std::true_type{});
-  template <class U>
-  static std::false_type test(...);
-  static constexpr bool value = decltype(test<T>(0))::value;
-};
-
-template <class T>
-struct HasValidate {
-  template <class U>
-  static auto test(int) -> decltype(std::declval<const U&>().validate(), std::true_type{});
-  template <class U>
-  static std::false_type test(...);
-  static constexpr bool value = decltype(test<T>(0))::value;
-};
 
 template <class T>
 std::string type_name() {
@@ -108,6 +96,23 @@ YAML::Node to_yaml(const T& value) {
   return n;
 }
 
+/// Calls `options.validate()` if it has one, reporting a failure at `node` (the options' map),
+/// or, for a FieldError, at the value of the field it names when the map gives it.
+template <class Options>
+void validate_read(const Options& options, const YAML::Node& node, const std::string& file,
+                   const std::string& key_path) {
+  if constexpr (HasValidate<Options>::value) {
+    try {
+      options.validate();
+    } catch (const FieldError& e) {
+      const YAML::Node at = node && node.IsMap() ? find_path(node, e.field()) : YAML::Node();
+      fail(at ? at : node, file, join_key(key_path, e.field()), e.message());
+    } catch (const ConfigError& e) {
+      fail(node, file, key_path, e.what());
+    }
+  }
+}
+
 /// Reads the fields of one map node into an options struct.
 class YamlReader {
  public:
@@ -139,6 +144,7 @@ class YamlReader {
       YamlReader sub(child, file_, key);
       value.visit(sub);
       sub.finish();
+      validate_read(value, child, file_, key);
     } else {
       read_scalar(child, file_, key, value);
       if constexpr (std::is_arithmetic_v<T> && !std::is_same_v<T, bool>) {
@@ -210,46 +216,9 @@ class DocCollector {
   std::string prefix_;
 };
 
-/// Checks every ranged field and choice of an already-built options struct (for options set
-/// in code rather than read from YAML), then calls its validate() if it has one.
-class RangeChecker {
- public:
-  explicit RangeChecker(std::string prefix) : prefix_(std::move(prefix)) {}
-  template <class T>
-  void field(const char* name, T& value, const char*) {
-    if constexpr (HasVisit<T>::value) {
-      RangeChecker sub(join_key(prefix_, name));
-      value.visit(sub);
-    }
-  }
-  template <class T>
-  void field(const char* name, T& value, const char*, const Range& range) {
-    if constexpr (std::is_arithmetic_v<T> && !std::is_same_v<T, bool>) {
-      if (!range.contains(static_cast<double>(value))) {
-        std::ostringstream s;
-        s << join_key(prefix_, name) << ": value " << value << " is outside the allowed range "
-          << range.describe();
-        throw ConfigError(s.str());
-      }
-    }
-  }
-  void choice(const char* name, std::string& value, const char*,
-              const std::vector<std::string>& choices);
-
- private:
-  std::string prefix_;
-};
-
-/// Validates options (ranges, choices, then Options::validate() if present).
-template <class Options>
-void validate_options(const Options& options, const std::string& key_path = "") {
-  Options copy = options;
-  RangeChecker checker(key_path);
-  copy.visit(checker);
-  if constexpr (HasValidate<Options>::value) copy.validate();
-}
-
-/// Reads options from a YAML map (null/undefined node = all defaults); strict.
+/// Reads options from a YAML map (null/undefined node = all defaults); strict. Throws
+/// ConfigError at the location of the offending node: an unknown key, a wrong type, a value
+/// outside its Range or choices, or a validate() failure (at the field a FieldError names).
 template <class Options>
 Options read_options(const YAML::Node& node, const std::string& file, const std::string& key_path) {
   Options options;
@@ -258,13 +227,7 @@ Options read_options(const YAML::Node& node, const std::string& file, const std:
   YamlReader reader(node, file, key_path);
   options.visit(reader);
   reader.finish();
-  if constexpr (HasValidate<Options>::value) {
-    try {
-      options.validate();
-    } catch (const ConfigError& e) {
-      fail(node, file, key_path, e.what());
-    }
-  }
+  validate_read(options, node, file, key_path);
   return options;
 }
 

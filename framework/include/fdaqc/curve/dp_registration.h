@@ -10,10 +10,10 @@
 #include <Eigen/Core>
 
 #include "fdaqc/curve/dp.h"
+#include "fdaqc/curve/registration_result.h"
 #include "fdaqc/curve/rigid.h"
 #include "fdaqc/curve/srvf.h"
 #include "fdaqc/curve/warp.h"
-#include "fdaqc/interfaces/curve_registrar.h"
 
 namespace fdaqc {
 

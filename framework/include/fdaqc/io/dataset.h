@@ -30,7 +30,7 @@
 #include <string>
 #include <vector>
 
-#include "fdaqc/config/fields.h"
+#include "fdaqc/core/options.h"
 #include "fdaqc/core/specimen.h"
 #include "fdaqc/io/image_outline.h"
 #include "fdaqc/io/landmark_csv.h"

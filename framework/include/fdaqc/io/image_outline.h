@@ -7,8 +7,8 @@
 #include <filesystem>
 #include <string>
 
-#include "fdaqc/config/fields.h"
 #include "fdaqc/core/closed_curve.h"
+#include "fdaqc/core/options.h"
 #include "fdaqc/core/specimen.h"
 #include "fdaqc/io/image.h"
 

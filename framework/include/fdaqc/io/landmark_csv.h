@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "fdaqc/config/fields.h"
 #include "fdaqc/core/landmarks.h"
+#include "fdaqc/core/options.h"
 
 namespace fdaqc::io {
 

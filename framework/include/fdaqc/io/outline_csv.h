@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "fdaqc/config/fields.h"
 #include "fdaqc/core/closed_curve.h"
+#include "fdaqc/core/options.h"
 
 namespace fdaqc::io {
 

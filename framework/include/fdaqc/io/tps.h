@@ -14,8 +14,8 @@
 #include <utility>
 #include <vector>
 
-#include "fdaqc/config/fields.h"
 #include "fdaqc/core/landmarks.h"
+#include "fdaqc/core/options.h"
 
 namespace fdaqc::io {
 

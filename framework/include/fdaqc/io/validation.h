@@ -7,9 +7,9 @@
 #include <string>
 #include <vector>
 
-#include "fdaqc/config/fields.h"
 #include "fdaqc/core/closed_curve.h"
 #include "fdaqc/core/landmarks.h"
+#include "fdaqc/core/options.h"
 #include "fdaqc/core/specimen.h"
 
 namespace fdaqc::io {

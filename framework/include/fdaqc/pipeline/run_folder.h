@@ -51,7 +51,8 @@ class RunFolder {
 
 /// "2026-12-13T02:10:06Z".
 std::string utc_timestamp();
-/// Versions of the libraries the framework links (Eigen, yaml-cpp, CHOLMOD, OpenCV, Cairo, ...).
+/// Versions of the libraries the framework links (Eigen, OpenCV, Cairo, libpng, FFTW); those of
+/// plugin libraries (CHOLMOD, Ceres) come in Provenance::extra_dependencies.
 std::vector<std::pair<std::string, std::string>> framework_dependency_versions();
 
 }  // namespace fdaqc

@@ -1,5 +1,5 @@
 // Morph outputs, figures and the morph task (morph/morph_run.h).
-#include "fdaqc/morph/morph_run.h"
+#include "fdaqc/pipeline/morph_run.h"
 
 #include <algorithm>
 #include <cmath>

@@ -18,7 +18,7 @@
 #include <nlohmann/json.hpp>
 
 #include "fdaqc/config/run_config.h"
-#include "fdaqc/morph/morph_pair.h"
+#include "fdaqc/pipeline/morph_pair.h"
 #include "fdaqc/pipeline/resolve.h"
 #include "fdaqc/pipeline/run_folder.h"
 

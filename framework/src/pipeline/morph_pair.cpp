@@ -1,5 +1,5 @@
 // FDA-QC morph of one pair (morph/morph_pair.h).
-#include "fdaqc/morph/morph_pair.h"
+#include "fdaqc/pipeline/morph_pair.h"
 
 #include <chrono>
 
