@@ -119,6 +119,17 @@ function(fdaqc_add_plugin_target target)
   endforeach()
 endfunction()
 
+# Sources of a plugin switched off for a missing optional library (not built, not checked).
+function(fdaqc_plugin_switched_off)
+  foreach(src IN LISTS ARGN)
+    if(NOT IS_ABSOLUTE ${src})
+      set(src ${CMAKE_CURRENT_SOURCE_DIR}/${src})
+    endif()
+    file(RELATIVE_PATH rel ${PROJECT_SOURCE_DIR} ${src})
+    _fdaqc_graph_line("off ${rel}")
+  endforeach()
+endfunction()
+
 function(fdaqc_write_module_graph file)
   get_property(lines GLOBAL PROPERTY FDAQC_MODULE_GRAPH)
   string(CONCAT text "# Declared module graph of fdaqc (cmake/FdaqcModules.cmake); checked by\n"

@@ -32,6 +32,8 @@ if(Ceres_FOUND)
     PUBLIC fdaqc_framework
     PRIVATE Ceres::ceres)
   list(APPEND FDAQC_PLUGIN_TARGETS fdaqc_plugin_ceres_continuous)
+else()
+  fdaqc_plugin_switched_off(registrars/ceres_continuous.cpp)
 endif()
 
 # The plugins without a library of their own and register_builtin.cpp; fdaqc_plugins is what

@@ -10,7 +10,8 @@
 #      `<cholmod.h>`, `<ceres/...>`) only if it links that library, PUBLIC from a public header;
 #   4. every dependency a target declares is used (a PUBLIC one from a public header);
 #   5. every source and header under framework/src/<m>/ and framework/include/fdaqc/<m>/ belongs
-#      to module <m>, and every plugin source to exactly one plugin target.
+#      to module <m>, and every plugin source to exactly one plugin target (or to a plugin
+#      switched off for a missing optional library).
 #
 # Usage: scripts/check_modules.sh [build/release | build/release/fdaqc_modules.txt]
 #        scripts/check_modules.sh --self-test   (proves that each rule fails on a broken graph)
@@ -26,7 +27,7 @@ check_graph() {
     return 2
   fi
   local root="" errors=0
-  declare -A kind=() deps=() scope_of=() files_of=() unit_of_file=() vis_of_file=() owner=()
+  declare -A kind=() deps=() scope_of=() switched_off=() files_of=() unit_of_file=() vis_of_file=() owner=()
   local -a units=() headers=()
   local tag a b c d
   while read -r tag a b c d; do
@@ -47,6 +48,7 @@ check_graph() {
         unit_of_file[$c]=$a
         vis_of_file[$c]=$b
         ;;
+      off) switched_off[$a]=1 ;;
       "#"* | "") ;;
       *) echo "$graph: unknown line '$tag $a $b $c $d'" >&2; return 2 ;;
     esac
@@ -169,7 +171,7 @@ check_graph() {
   done
   if [ -d plugins ]; then
     while read -r file; do
-      if [ -z "${unit_of_file[$file]:-}" ]; then
+      if [ -z "${unit_of_file[$file]:-}" ] && [ -z "${switched_off[$file]:-}" ]; then
         echo "$file: in no plugin target (plugins/CMakeLists.txt)"
         errors=$((errors + 1))
       fi
