@@ -3,10 +3,20 @@
 
 #include "commands.h"
 #include "fdaqc/core/errors.h"
+#include "fdaqc/core/text.h"
 #include "run_support.h"
 
 int main(int argc, char** argv) {
-  for (int i = 0; i < argc; ++i) fdaqc::cli::command_line().push_back(argv[i]);
+  for (int i = 0; i < argc; ++i) {
+    // Arguments become paths, ids and config values written to JSON and CSV: refuse what is
+    // not text at the boundary (docs/reliability.md).
+    if (const auto bad = fdaqc::first_invalid_utf8(argv[i])) {
+      std::cerr << "fdaqc: error: command-line argument " << i << " ('" << fdaqc::excerpt(argv[i])
+                << "') is not valid UTF-8 (byte " << *bad << ")\n";
+      return 1;
+    }
+    fdaqc::cli::command_line().push_back(argv[i]);
+  }
   CLI::App app{
       "fdaqc: planar morphometry by elastic boundary registration (SRVF) and quasi-conformal "
       "interior maps (FDA-QC)"};

@@ -67,6 +67,10 @@ std::filesystem::path execute_run(const LoadedConfig& loaded_in, const RunReques
       request.out.empty()
           ? std::filesystem::path("runs") / (default_name + "-" + compact_timestamp())
           : std::filesystem::path(request.out);
+  // A resume that would reuse pairs of another config or dataset is refused before the folder
+  // is touched.
+  if (request.resume && loaded.config.task == "analyze" && request.merge_from.empty())
+    check_resumable(loaded, pipeline, dir);
   RunFolder folder(dir);
   folder.write_resolved_config(pipeline.resolved);
   Provenance provenance;
@@ -98,11 +102,24 @@ std::filesystem::path execute_run(const LoadedConfig& loaded_in, const RunReques
       throw ConfigError(loaded.file + ": task '" + task + "' is not available yet");
     }
   } catch (const std::exception& e) {
+    // The first error is the one reported; failing to record it (full disk) must not hide it.
     folder.log(std::string("error: ") + e.what());
-    folder.finish("failed");
+    try {
+      folder.finish("failed");
+    } catch (const std::exception& f) {
+      std::cerr << "fdaqc: warning: " << f.what() << "\n";
+    }
     throw;
   }
-  folder.finish("success");
+  try {
+    folder.finish("success");
+  } catch (const std::exception&) {
+    try {
+      folder.finish("failed");
+    } catch (const std::exception&) {
+    }
+    throw;
+  }
   std::cerr << "fdaqc: results in " << dir.string() << "\n";
   return dir;
 }

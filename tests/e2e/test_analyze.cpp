@@ -72,11 +72,11 @@ TEST_CASE("analyze writes matrices, sweep, clusters, PERMANOVA, MDS; resume and 
   SECTION("a run killed half-way resumes to byte-identical matrices") {
     const auto killed = tmp.path() / "killed";
     std::filesystem::create_directories(killed);
-    // What a kill leaves: the first half of the journal and a partly written line.
+    // What a kill leaves: the header, the first half of the records and a partly written line.
     std::stringstream journal(slurp(full / "pairs.journal.jsonl"));
     std::ofstream out(killed / "pairs.journal.jsonl");
     std::string line;
-    for (int k = 0; k < 15 && std::getline(journal, line); ++k) out << line << "\n";
+    for (int k = 0; k < 16 && std::getline(journal, line); ++k) out << line << "\n";
     std::getline(journal, line);
     out << line.substr(0, line.size() / 2);
     out.close();

@@ -6,6 +6,7 @@
 
 #include "fdaqc/config/yaml_fields.h"
 #include "fdaqc/core/errors.h"
+#include "fdaqc/core/text.h"
 
 namespace fdaqc {
 
@@ -13,6 +14,9 @@ void apply_override(YAML::Node& root, const std::string& assignment) {
   const auto eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0)
     throw ConfigError("--set '" + assignment + "': expected key.path=value");
+  if (const auto bad = first_invalid_utf8(assignment))
+    throw ConfigError("--set: not valid UTF-8 (byte " + std::to_string(*bad) + " of '" +
+                      excerpt(assignment) + "')");
   const std::string path = assignment.substr(0, eq);
   const std::string text = assignment.substr(eq + 1);
   YAML::Node value;
@@ -80,6 +84,7 @@ LoadedConfig load_run_config(const std::string& path, const std::vector<std::str
   if (!in) throw IOError(path + ": cannot read the config file");
   std::stringstream buffer;
   buffer << in.rdbuf();
+  require_utf8(buffer.str(), path);
   const std::filesystem::path p(path);
   const std::string base = std::filesystem::absolute(p).parent_path().lexically_normal().string();
   return parse_run_config(buffer.str(), path, base, overrides);

@@ -121,14 +121,32 @@ void read_scalar(const YAML::Node& node, const std::string& file, const std::str
   }
 }
 
+namespace {
+
+// A map key as text; a key that is itself a list or map (`? [a, b] : 1`) is an error.
+std::string key_text(const YAML::Node& key, const std::string& file, const std::string& path) {
+  if (!key.IsScalar())
+    fail(key, file, path.empty() ? "<top level>" : path,
+         "a key must be a plain name, not a list or map");
+  return key.Scalar();
+}
+
+}  // namespace
+
 void read_scalar(const YAML::Node& node, const std::string& file, const std::string& key,
                  PluginSlot& out) {
   if (node.IsScalar()) {  // shorthand: `registrar: full_dp`
     out.type = node.Scalar();
     out.params = YAML::Node();
+    // Seen as {type: NAME} by code that looks up the slot's `type` node (error positions).
+    YAML::Node as_map(YAML::NodeType::Map);
+    as_map["type"] = node;
+    out.node = as_map;
+    out.key_path = key;
+    return;
   } else if (node.IsMap()) {
     for (const auto& kv : node) {
-      const std::string k = kv.first.as<std::string>();
+      const std::string k = key_text(kv.first, file, key);
       if (k != "type" && k != "params")
         fail(kv.first, file, join_key(key, k), "unknown key; valid keys here: type, params");
     }
@@ -190,7 +208,7 @@ void YamlReader::choice(const char* name, std::string& value, const char*,
 void YamlReader::finish() const {
   if (!map_ || !map_.IsMap()) return;
   for (const auto& kv : map_) {
-    const std::string k = kv.first.as<std::string>();
+    const std::string k = key_text(kv.first, file_, key_path_);
     if (!seen_.count(k)) {
       std::vector<std::string> valid(seen_.begin(), seen_.end());
       fail(kv.first, file_, join_key(key_path_, k),

@@ -2,21 +2,24 @@
 
 #include <algorithm>
 #include <cmath>
-#include <vector>
 #include <sstream>
+#include <vector>
 
 #include "fdaqc/core/errors.h"
 
 namespace fdaqc {
 
 double signed_area(const ClosedCurve& curve) {
+  // Shoelace on coordinates relative to the first point (docs/reliability.md): the products of
+  // raw coordinates cancel catastrophically far from the origin (a unit circle at x = 1e12 gave
+  // an area of 5e8 and a random sign); the differences to a nearby point are exact.
   const auto& p = curve.points;
   const Eigen::Index n = p.rows();
+  if (n < 3) return 0.0;
+  const double x0 = p(0, 0), y0 = p(0, 1);
   double twice = 0.0;
-  for (Eigen::Index i = 0; i < n; ++i) {
-    const Eigen::Index j = (i + 1) % n;
-    twice += p(i, 0) * p(j, 1) - p(j, 0) * p(i, 1);
-  }
+  for (Eigen::Index i = 1; i + 1 < n; ++i)
+    twice += (p(i, 0) - x0) * (p(i + 1, 1) - y0) - (p(i + 1, 0) - x0) * (p(i, 1) - y0);
   return 0.5 * twice;
 }
 
@@ -29,19 +32,22 @@ double perimeter(const ClosedCurve& curve) {
 }
 
 Vec2 area_centroid(const ClosedCurve& curve) {
+  // Relative to the first point, like signed_area().
   const auto& p = curve.points;
   const Eigen::Index n = p.rows();
+  if (n == 0) return Vec2::Zero();
+  const Vec2 o = p.row(0).transpose();
   double a2 = 0.0;
   Vec2 c = Vec2::Zero();
   for (Eigen::Index i = 0; i < n; ++i) {
     const Eigen::Index j = (i + 1) % n;
-    const double cross = p(i, 0) * p(j, 1) - p(j, 0) * p(i, 1);
+    const Vec2 a = p.row(i).transpose() - o, b = p.row(j).transpose() - o;
+    const double cross = a.x() * b.y() - b.x() * a.y();
     a2 += cross;
-    c.x() += (p(i, 0) + p(j, 0)) * cross;
-    c.y() += (p(i, 1) + p(j, 1)) * cross;
+    c += (a + b) * cross;
   }
-  if (std::abs(a2) < 1e-300) return p.colwise().mean().transpose();
-  return c / (3.0 * a2);
+  if (!(std::abs(a2) > 0.0) || !std::isfinite(a2)) return p.colwise().mean().transpose();
+  return o + c / (3.0 * a2);
 }
 
 void reverse_keep_start(ClosedCurve& curve) {
@@ -122,22 +128,31 @@ bool is_self_intersecting(const ClosedCurve& curve) {
 }
 
 void validate_outline(const ClosedCurve& curve, const std::string& what, int min_points) {
-  if (!curve.points.allFinite())
-    throw InputError(what + ": outline has non-finite coordinates");
+  if (!curve.points.allFinite()) throw InputError(what + ": outline has non-finite coordinates");
   ClosedCurve distinct = curve;
   remove_duplicate_points(distinct);
   if (distinct.size() < min_points) {
     std::ostringstream s;
-    s << what << ": outline has " << distinct.size() << " distinct points; at least "
-      << min_points << " are needed";
+    s << what << ": outline has " << distinct.size() << " distinct points; at least " << min_points
+      << " are needed";
     throw InputError(s.str());
   }
+  // Both tests compare area with perimeter², so they do not depend on units or position.
   const double area = signed_area(distinct);
   const double len = perimeter(distinct);
   if (!(std::abs(area) > 1e-12 * len * len))
-    throw InputError(what + ": outline has zero area");
-  if (is_self_intersecting(distinct))
-    throw InputError(what + ": outline is self-intersecting");
+    throw InputError(what + ": outline has zero area (its points are collinear)");
+  // 4πA/L² is 1 for a circle and about π/r for a rectangle of aspect ratio r:1.
+  const double roundness = 4.0 * M_PI * std::abs(area) / (len * len);
+  if (roundness < kMinRoundness) {
+    std::ostringstream s;
+    s.precision(3);
+    s << what << ": outline is a sliver (4*pi*area/perimeter^2 = " << roundness << ", about a "
+      << M_PI / roundness << ":1 strip; at least " << kMinRoundness
+      << " is needed to mesh its interior)";
+    throw InputError(s.str());
+  }
+  if (is_self_intersecting(distinct)) throw InputError(what + ": outline is self-intersecting");
 }
 
 }  // namespace fdaqc

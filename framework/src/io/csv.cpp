@@ -88,6 +88,14 @@ CsvTable parse_csv(std::string_view text, const std::string& name, CsvHeader hea
   if (text.size() >= 3 && static_cast<unsigned char>(text[0]) == 0xEF &&
       static_cast<unsigned char>(text[1]) == 0xBB && static_cast<unsigned char>(text[2]) == 0xBF)
     text.remove_prefix(3);
+  // Old Mac files end lines with CR alone: read them as lines, not as one huge line.
+  std::string cr_lines;
+  if (text.find('\n') == std::string_view::npos && text.find('\r') != std::string_view::npos) {
+    cr_lines.assign(text);
+    for (char& c : cr_lines)
+      if (c == '\r') c = '\n';
+    text = cr_lines;
+  }
   std::vector<CsvRow> rows;
   bool delimiter_known = false;
   int line_no = 0;

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "fdaqc/core/errors.h"
+#include "fdaqc/core/text.h"
 
 namespace fdaqc::io::detail {
 
@@ -96,7 +97,9 @@ std::string read_text_file(const std::filesystem::path& path) {
   std::ostringstream s;
   s << in.rdbuf();
   if (in.bad()) throw IOError(path.string() + ": read error");
-  return s.str();
+  std::string text = s.str();
+  require_utf8(text, path.string());
+  return text;
 }
 
 std::string extension_of(const std::filesystem::path& path) {
@@ -105,13 +108,6 @@ std::string extension_of(const std::filesystem::path& path) {
   return lower(e);
 }
 
-std::string quoted(std::string_view s) {
-  std::string out;
-  out.reserve(s.size() + 2);
-  out.push_back('\'');
-  out.append(s);
-  out.push_back('\'');
-  return out;
-}
+std::string quoted(std::string_view s) { return "'" + excerpt(s, 80) + "'"; }
 
 }  // namespace fdaqc::io::detail

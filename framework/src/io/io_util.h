@@ -27,13 +27,14 @@ std::vector<std::string_view> split_whitespace(std::string_view s, bool commas =
 /// "file:line" as editors print it (line is 1-based).
 std::string at_line(const std::string& file, int line);
 
-/// Reads a whole file; throws IOError naming it if it cannot be opened or read.
+/// Reads a whole file; throws IOError naming it if it cannot be opened or read, InputError
+/// (file:line, byte) if it is not valid UTF-8.
 std::string read_text_file(const std::filesystem::path& path);
 
 /// Lower-case extension without the dot ("png", "tps"); "" if none.
 std::string extension_of(const std::filesystem::path& path);
 
-/// Quoted for messages: 'text'.
+/// Quoted for messages: 'text', cut to 80 bytes, control characters shown as '?'.
 std::string quoted(std::string_view s);
 
 }  // namespace fdaqc::io::detail

@@ -5,6 +5,7 @@
 #include <limits>
 #include <map>
 #include <optional>
+#include <set>
 #include <sstream>
 
 #include "fdaqc/config/yaml_fields.h"
@@ -308,23 +309,24 @@ std::map<std::string, std::vector<int>> read_outline_landmark_indices_csv(
   const int base = options.index_base == "1" ? 1 : 0;
   std::map<std::string, std::vector<std::pair<int, int>>> raw;  // id -> (order, point)
   std::map<std::string, int> first_line;
+  std::map<std::string, std::set<int>> orders_seen;  // O(log n) duplicate test per row
   for (const CsvRow& row : table.rows) {
     check_row_width(table, row, table.header.size());
     const std::string& sid = row.fields[static_cast<size_t>(id)];
     auto& list = raw[sid];
     first_line.emplace(sid, row.line);
     int point = 0, order = static_cast<int>(list.size());
-    if (!detail::parse_int(row.fields[static_cast<size_t>(p)], point) || point - base < 0)
+    // `point < base`, not `point - base < 0`: the subtraction overflows for INT_MIN.
+    if (!detail::parse_int(row.fields[static_cast<size_t>(p)], point) || point < base)
       throw InputError(table.where(row) + ": point index " +
                        detail::quoted(row.fields[static_cast<size_t>(p)]) +
                        " is not a valid outline index");
     if (k >= 0 && !detail::parse_int(row.fields[static_cast<size_t>(k)], order))
       throw InputError(table.where(row) + ": landmark index " +
                        detail::quoted(row.fields[static_cast<size_t>(k)]) + " is not an integer");
-    for (const auto& [o, q] : list)
-      if (o == order)
-        throw InputError(table.where(row) + ": specimen " + detail::quoted(sid) + ": landmark " +
-                         std::to_string(order) + " appears twice");
+    if (!orders_seen[sid].insert(order).second)
+      throw InputError(table.where(row) + ": specimen " + detail::quoted(sid) + ": landmark " +
+                       std::to_string(order) + " appears twice");
     list.emplace_back(order, point - base);
   }
   std::map<std::string, std::vector<int>> out;

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 #include <sstream>
+#include <tuple>
+#include <vector>
 
 #include "fdaqc/config/yaml_fields.h"
 #include "fdaqc/core/errors.h"
@@ -181,18 +183,36 @@ std::vector<LandmarkAdjustment> check_landmarks(const ClosedCurve& outline, Land
 
 void check_duplicate_landmarks(const Landmarks& landmarks, const std::string& what,
                                double tolerance) {
+  // Sweep over the landmarks sorted by (x, y): only pairs whose x differ by at most the
+  // tolerance are compared, so the test is O(n log n) for any realistic set (200,000 landmarks
+  // took 70 s with the all-pairs loop). The reported pair is the first in landmark order.
   const Eigen::Index n = landmarks.size();
-  for (Eigen::Index i = 0; i < n; ++i) {
-    if (is_missing(landmarks, i) || !landmarks.points.row(i).allFinite()) continue;
-    for (Eigen::Index j = i + 1; j < n; ++j) {
-      if (is_missing(landmarks, j) || !landmarks.points.row(j).allFinite()) continue;
-      const double d = (landmarks.points.row(i) - landmarks.points.row(j)).norm();
-      if (d <= tolerance)
-        throw InputError(what + ": " + landmark_name(landmarks, i) + " and " +
-                         landmark_name(landmarks, j) + " coincide at " +
-                         point(landmarks.points.row(i).transpose()) +
-                         (tolerance > 0.0 ? " (closer than " + fmt(tolerance) + ")" : ""));
+  const Points2& p = landmarks.points;
+  std::vector<Eigen::Index> order;
+  order.reserve(static_cast<size_t>(n));
+  for (Eigen::Index i = 0; i < n; ++i)
+    if (!is_missing(landmarks, i) && p.row(i).allFinite()) order.push_back(i);
+  std::sort(order.begin(), order.end(), [&](Eigen::Index a, Eigen::Index b) {
+    return std::tie(p(a, 0), p(a, 1), a) < std::tie(p(b, 0), p(b, 1), b);
+  });
+  std::pair<Eigen::Index, Eigen::Index> first{n, n};
+  for (size_t s = 0; s < order.size(); ++s) {
+    const Eigen::Index i = order[s];
+    for (size_t t = s + 1; t < order.size(); ++t) {
+      const Eigen::Index j = order[t];
+      if (p(j, 0) - p(i, 0) > tolerance) break;
+      // Same x: sorted by y, so nothing further in this column is close enough.
+      if (p(j, 0) == p(i, 0) && p(j, 1) - p(i, 1) > tolerance && tolerance == 0.0) break;
+      if ((p.row(i) - p.row(j)).norm() <= tolerance)
+        first = std::min(first, std::make_pair(std::min(i, j), std::max(i, j)));
     }
+  }
+  if (first.first < n) {
+    const auto [i, j] = first;
+    throw InputError(what + ": " + landmark_name(landmarks, i) + " and " +
+                     landmark_name(landmarks, j) + " coincide at " +
+                     point(landmarks.points.row(i).transpose()) +
+                     (tolerance > 0.0 ? " (closer than " + fmt(tolerance) + ")" : ""));
   }
 }
 

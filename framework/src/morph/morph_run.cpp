@@ -10,6 +10,7 @@
 #include "fdaqc/config/yaml_fields.h"
 #include "fdaqc/core/atomic_file.h"
 #include "fdaqc/core/errors.h"
+#include "fdaqc/core/file_names.h"
 #include "fdaqc/io/csv.h"
 #include "fdaqc/io/dataset.h"
 #include "fdaqc/mesh/geometry.h"
@@ -403,9 +404,10 @@ void run_morph(const LoadedConfig& loaded, const ResolvedPipeline& pipeline, Run
     LbsSystems systems = make_lbs_systems(a, *pipeline.beltrami_solver);
     PairMorph pm =
         morph_pair(a, b, *pipeline.registrar, *pipeline.overlap_corrector, systems, options);
-    const std::string prefix =
-        pair ? ""
-             : "pairs/" + std::to_string(k) + "_" + a.specimen->id + "_to_" + b.specimen->id + "/";
+    const std::string prefix = pair ? ""
+                                    : "pairs/" + std::to_string(k) + "_" +
+                                          safe_file_name(a.specimen->id) + "_to_" +
+                                          safe_file_name(b.specimen->id) + "/";
     write_morph_outputs(folder, prefix, a, b, pm, o.figures);
     double ratio = 1.0;
     for (const auto& t : pm.morph.transitions) ratio *= t.outline_area_ratio;

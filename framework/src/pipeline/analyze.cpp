@@ -15,6 +15,7 @@
 #include "fdaqc/core/errors.h"
 #include "fdaqc/io/csv.h"
 #include "fdaqc/io/dataset.h"
+#include "fdaqc/pipeline/fingerprint.h"
 #include "fdaqc/pipeline/progress.h"
 #include "fdaqc/viz/figure.h"
 
@@ -225,6 +226,8 @@ void run_analyze(const LoadedConfig& loaded, const ResolvedPipeline& pipeline,
   options.shard = request.shard;
   options.resume = request.resume;
   options.journal = folder.file("pairs.journal.jsonl");
+  const RunFingerprint fingerprint = make_run_fingerprint(pipeline.resolved, specimens);
+  options.fingerprint = &fingerprint;
   const long n = static_cast<long>(specimens.size());
   long total = 0;
   for (long i = 0; i < n; ++i)
@@ -243,15 +246,28 @@ void run_analyze(const LoadedConfig& loaded, const ResolvedPipeline& pipeline,
   finish_analysis(specimens, result.records, loaded, pipeline, folder);
 }
 
+void check_resumable(const LoadedConfig& loaded, const ResolvedPipeline& pipeline,
+                     const std::filesystem::path& dir) {
+  const std::string manifest = resolve_path(loaded, loaded.config.dataset.manifest);
+  if (manifest.empty()) throw ConfigError(loaded.file + ": dataset.manifest is not set");
+  const auto specimens = io::load_dataset(manifest, loaded.config.dataset.loading);
+  check_journal(dir / "pairs.journal.jsonl", make_run_fingerprint(pipeline.resolved, specimens));
+}
+
 void merge_shards(const std::vector<std::filesystem::path>& shard_folders,
                   const LoadedConfig& loaded, const ResolvedPipeline& pipeline, RunFolder& folder) {
   const std::vector<Specimen> specimens = load_specimens(loaded, folder);
   const int n = static_cast<int>(specimens.size());
   std::map<std::pair<int, int>, PairRecord> by_pair;
+  // Every shard must have computed its pairs with this config and this dataset.
+  const RunFingerprint fingerprint = make_run_fingerprint(pipeline.resolved, specimens);
   for (const auto& dir : shard_folders) {
     const auto journal = dir / "pairs.journal.jsonl";
     if (!std::filesystem::exists(journal))
       throw InputError(journal.string() + ": no journal in this shard folder");
+    check_journal(journal, fingerprint,
+                  "merge shards computed with the config and dataset given to fdaqc merge; "
+                  "recompute this shard otherwise");
     for (const auto& r : read_journal(journal)) {
       if (r.i < 0 || r.i >= n || r.j < 0 || r.j >= n)
         throw InputError(journal.string() + ": pair outside the dataset");

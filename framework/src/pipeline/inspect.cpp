@@ -4,6 +4,7 @@
 
 #include "fdaqc/core/atomic_file.h"
 #include "fdaqc/core/errors.h"
+#include "fdaqc/core/file_names.h"
 #include "fdaqc/curve/resample.h"
 #include "fdaqc/io/csv.h"
 #include "fdaqc/io/dataset.h"
@@ -22,11 +23,14 @@ void run_inspect(const LoadedConfig& loaded, RunFolder& folder) {
   std::ostringstream csv;
   csv.precision(10);
   csv << "index,id,label,source,outline_points,landmarks,area,perimeter,reversed,scale\n";
+  std::vector<std::string> ids;
+  for (const auto& s : specimens) ids.push_back(s.id);
+  const std::vector<std::string> names = safe_file_names(ids, manifest);
   ProgressReporter progress("inspect", static_cast<long>(specimens.size()));
   for (size_t k = 0; k < specimens.size(); ++k) {
     const Specimen& s = specimens[k];
     const ClosedCurve resampled = resample_arc_length(s.outline, c.dataset.n_samples);
-    if (c.inspect.figures) write_specimen_figure(s, resampled, folder.file("figures/" + s.id));
+    if (c.inspect.figures) write_specimen_figure(s, resampled, folder.file("figures/" + names[k]));
     csv << k << "," << io::csv_field(s.id) << "," << io::csv_field(s.label) << ","
         << io::csv_field(s.source) << "," << s.outline.size() << "," << s.landmarks.size() << ","
         << signed_area(s.outline) << "," << perimeter(s.outline) << ","

@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <sstream>
 
 #include "fdaqc/core/errors.h"
 #include "fdaqc/core/stopwatch.h"
@@ -29,10 +30,44 @@ PreparedShape prepare_shape(const Specimen& specimen, int n_samples, const Meshe
     shape.landmarks = specimen.landmarks.points;
   }
   const auto start = std::chrono::steady_clock::now();
+  // The mesher works on a copy centred on the bounding box and scaled to unit size
+  // (docs/reliability.md), so its tolerances and predicates see the same numbers wherever the
+  // shape lies and whatever its units; the mesh is mapped back and the fixed points are set to
+  // the exact samples and landmarks.
+  const Points2& samples = shape.curve.original.points;
+  const Eigen::RowVector2d lo = samples.colwise().minCoeff(), hi = samples.colwise().maxCoeff();
+  const Eigen::RowVector2d centre = 0.5 * (lo + hi);
+  const double extent = (hi - lo).maxCoeff();
+  const double unit = extent > 0.0 && std::isfinite(extent) ? extent : 1.0;
+  ClosedCurve local;
+  local.points = (samples.rowwise() - centre) / unit;
+  Points2 local_landmarks = shape.landmarks;
+  if (local_landmarks.rows() > 0) local_landmarks = (shape.landmarks.rowwise() - centre) / unit;
   try {
-    shape.mesh = mesher.mesh(shape.curve.original, shape.landmarks);
+    shape.mesh = mesher.mesh(local, local_landmarks);
   } catch (const InputError& e) {
     throw InputError("specimen '" + specimen.id + "': " + e.what());
+  }
+  TriMesh& mesh = shape.mesh.mesh;
+  mesh.vertices = (mesh.vertices * unit).rowwise() + centre;
+  for (size_t i = 0; i < mesh.boundary_loop.size(); ++i)
+    mesh.vertices.row(mesh.boundary_loop[i]) = samples.row(static_cast<Eigen::Index>(i));
+  for (size_t k = 0; k < mesh.landmark_vertices.size(); ++k)
+    mesh.vertices.row(mesh.landmark_vertices[k]) =
+        shape.landmarks.row(static_cast<Eigen::Index>(k));
+  shape.mesh.quality.min_signed_area *= unit * unit;
+  // The QC map solves for the free vertices; a mesh made of fixed points only has none.
+  const auto fixed =
+      static_cast<Eigen::Index>(mesh.boundary_loop.size() + mesh.landmark_vertices.size());
+  if (mesh.n_vertices() <= fixed) {
+    const double area = std::abs(signed_area(shape.curve.original));
+    const double len = perimeter(shape.curve.original);
+    std::ostringstream msg;
+    msg.precision(3);
+    msg << "specimen '" << specimen.id << "': the outline is too thin to map at " << n_samples
+        << " boundary samples: its mesh has no interior vertex (4*pi*area/perimeter^2 = "
+        << 4.0 * M_PI * area / (len * len) << ", a sliver); use more dataset.n_samples";
+    throw InputError(msg.str());
   }
   shape.mesh_ms = ms_since(start);
   return shape;

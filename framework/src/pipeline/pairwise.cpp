@@ -2,9 +2,12 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <fstream>
+#include <iostream>
 #include <limits>
 #include <map>
 #include <mutex>
@@ -16,6 +19,7 @@
 #include "fdaqc/core/atomic_file.h"
 #include "fdaqc/core/errors.h"
 #include "fdaqc/core/stopwatch.h"
+#include "fdaqc/pipeline/fingerprint.h"
 #include "fdaqc/pipeline/progress.h"
 #include "fdaqc/pipeline/run_folder.h"
 
@@ -71,7 +75,7 @@ std::vector<PairRecord> read_journal(const std::filesystem::path& journal) {
   while (std::getline(in, line)) lines.push_back(line);
   for (const auto& l : lines) {
     ++line_no;
-    if (l.empty()) continue;
+    if (l.empty() || (line_no == 1 && is_journal_header(l))) continue;
     nlohmann::json j;
     try {
       j = nlohmann::json::parse(l);
@@ -138,19 +142,34 @@ PairwiseResult run_pairwise(const std::vector<Specimen>& specimens,
   PairwiseResult result;
   for (const auto& s : specimens) result.ids.push_back(s.id);
 
-  // Resume: pairs already in the journal are not computed again.
+  // Resume: pairs already in the journal are not computed again, if the journal's fingerprint
+  // header matches this run (pipeline/fingerprint.h). A new run starts a new journal.
   std::set<std::pair<int, int>> done;
   std::vector<PairRecord> records;
-  if (options.resume && !options.journal.empty()) {
-    for (const auto& r : read_journal(options.journal)) {
-      if (r.i < 0 || r.i >= n || r.j < 0 || r.j >= n)
-        throw IOError(options.journal.string() + ": pair (" + std::to_string(r.i) + ", " +
-                      std::to_string(r.j) + ") does not belong to this dataset");
-      if (done.insert({r.i, r.j}).second) records.push_back(r);
+  if (!options.journal.empty()) {
+    std::string text = options.fingerprint ? journal_header_line(*options.fingerprint) + "\n" : "";
+    if (options.resume) {
+      if (!options.fingerprint)
+        throw InputError("run_pairwise: resuming a journal needs the run's fingerprint");
+      const JournalCheck check = check_journal(options.journal, *options.fingerprint);
+      if (check.torn_line > 0) {
+        const std::string warning = options.journal.string() + ":" +
+                                    std::to_string(check.torn_line) +
+                                    ": warning: dropped an incomplete last line (left by a killed "
+                                    "run); its pair is computed again";
+        std::cerr << "fdaqc: " << warning << "\n";
+        if (folder) folder->log(warning);
+      }
+      if (check.exists)
+        for (const auto& r : read_journal(options.journal)) {
+          if (r.i < 0 || r.i >= n || r.j < 0 || r.j >= n)
+            throw IOError(options.journal.string() + ": pair (" + std::to_string(r.i) + ", " +
+                          std::to_string(r.j) + ") does not belong to this dataset");
+          if (done.insert({r.i, r.j}).second) records.push_back(r);
+        }
+      for (const auto& r : records) text += journal_line(r) + "\n";
     }
-    // Rewrite the journal without a possibly truncated tail line.
-    std::string text;
-    for (const auto& r : records) text += journal_line(r) + "\n";
+    // Resume: rewritten without a torn tail line; new run: truncated to the header.
     write_file_atomic(options.journal, text);
   }
   std::vector<int> sources;
@@ -179,15 +198,19 @@ PairwiseResult run_pairwise(const std::vector<Specimen>& specimens,
 
   std::mutex journal_mutex;
   std::ofstream journal;
+  std::atomic<bool> journal_failed{false};
   if (!options.journal.empty()) {
     journal.open(options.journal, std::ios::app);
-    if (!journal) throw IOError(options.journal.string() + ": cannot open the journal");
+    if (!journal)
+      throw IOError(options.journal.string() + ": cannot open the journal (" +
+                    std::strerror(errno) + ")");
   }
   parallel_for(static_cast<int>(sources.size()), options.threads, [&](int k) {
     const int i = sources[static_cast<size_t>(k)];
     const PreparedShape& source = shapes[static_cast<size_t>(i)];
     LbsSystems systems = make_lbs_systems(source, *pipeline.beltrami_solver);
     for (int j = 0; j < n; ++j) {
+      if (journal_failed) return;  // the run fails with the first write error
       if (j == i || done.count({i, j})) continue;
       PairRecord r;
       r.i = i;
@@ -226,8 +249,16 @@ PairwiseResult run_pairwise(const std::vector<Specimen>& specimens,
       {
         std::lock_guard<std::mutex> lock(journal_mutex);
         if (journal.is_open()) {
+          // Checked per record: a full disk stops the run here, naming the journal and why.
+          errno = 0;
           journal << journal_line(r) << "\n";
           journal.flush();
+          if (!journal) {
+            const int err = errno;
+            journal_failed = true;
+            throw IOError(options.journal.string() + ": write failed (" +
+                          (err ? std::strerror(err) : "stream error") + ")");
+          }
         }
         records.push_back(r);
         if (!r.ok && folder)

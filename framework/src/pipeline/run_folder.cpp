@@ -53,7 +53,16 @@ RunFolder::RunFolder(std::filesystem::path dir) : dir_(std::move(dir)) {
 }
 
 std::filesystem::path RunFolder::file(const std::string& relative) const {
-  std::filesystem::path p = dir_ / relative;
+  // The last line of defence behind safe_file_name() (core/file_names.h): nothing a run writes
+  // may leave its folder.
+  const std::filesystem::path rel(relative);
+  bool escapes = rel.empty() || rel.is_absolute() || rel.has_root_name();
+  for (const auto& part : rel)
+    if (part == "..") escapes = true;
+  if (escapes)
+    throw InputError(dir_.string() + ": refusing to write '" + relative +
+                     "', which is not a path inside the run folder");
+  std::filesystem::path p = dir_ / rel;
   std::error_code ec;
   std::filesystem::create_directories(p.parent_path(), ec);
   return p;
@@ -104,7 +113,18 @@ void RunFolder::write_provenance(const std::string& status) const {
   j["start_time"] = start_time_;
   j["end_time"] = end_time_;
   j["status"] = status;
-  write_file_atomic(dir_ / "provenance.json", j.dump(2) + "\n");
+  const std::string text = j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
+  try {
+    write_file_atomic(dir_ / "provenance.json", text);
+  } catch (const IOError&) {
+    // On a full disk the temporary copy cannot be written, but rewriting the file in place
+    // reuses its blocks: the status must not stay "running" next to partial results.
+    try {
+      write_file_in_place(dir_ / "provenance.json", text);
+    } catch (const IOError&) {
+    }
+    throw;
+  }
 }
 
 }  // namespace fdaqc

@@ -8,8 +8,13 @@
 namespace fdaqc {
 
 /// Writes `content` to `path` atomically; creates parent folders. Throws IOError naming the
-/// file if it cannot be written.
+/// file and the system's reason (errno text) if it cannot be written.
 void write_file_atomic(const std::filesystem::path& path, const std::string& content);
+
+/// Overwrites `path` in place (not atomic). Only for the last status record of a run when the
+/// atomic write failed, e.g. on a full disk, where truncating first frees the blocks the new
+/// content needs. Throws IOError with the path and errno text.
+void write_file_in_place(const std::filesystem::path& path, const std::string& content);
 
 /// A stream whose file appears under its final name only after commit(). Destroying it
 /// without commit() removes the temporary file.

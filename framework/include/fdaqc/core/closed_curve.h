@@ -13,7 +13,8 @@ struct ClosedCurve {
   Eigen::Index size() const { return points.rows(); }
 };
 
-/// Shoelace signed area; > 0 for counter-clockwise curves.
+/// Shoelace signed area; > 0 for counter-clockwise curves. Computed relative to the first point,
+/// so it is accurate far from the origin.
 double signed_area(const ClosedCurve& curve);
 /// Perimeter of the closed polygon (includes the closing edge).
 double perimeter(const ClosedCurve& curve);
@@ -35,9 +36,16 @@ void remove_duplicate_points(ClosedCurve& curve, double tolerance = 0.0);
 /// True if two non-adjacent edges of the closed polygon cross or touch.
 bool is_self_intersecting(const ClosedCurve& curve);
 
+/// Smallest roundness 4πA/L² validate_outline() accepts: 1e-4 is a strip of about 31,000:1,
+/// far thinner than any biological outline (a 50:1 grass blade has 0.06). Thinner shapes are
+/// named as slivers; whether a thin shape can be meshed at the chosen sampling is checked
+/// where it is meshed (prepare_shape).
+inline constexpr double kMinRoundness = 1e-4;
+
 /// Checks the rules of SPEC §2 that concern one outline: at least `min_points` distinct points,
-/// finite coordinates, non-zero area, no self-intersection. Throws InputError naming `what`
-/// (a file, specimen id, ...).
+/// finite coordinates, non-zero area, not a sliver (roundness ≥ kMinRoundness), no
+/// self-intersection. Every test is invariant to translation and scale. Throws InputError
+/// naming `what` (a file, specimen id, ...) and what is wrong.
 void validate_outline(const ClosedCurve& curve, const std::string& what, int min_points = 16);
 
 }  // namespace fdaqc

@@ -23,6 +23,12 @@ struct AnalyzeRequest {
 void run_analyze(const LoadedConfig& loaded, const ResolvedPipeline& pipeline,
                  const AnalyzeRequest& request, RunFolder& folder);
 
+/// Before `--resume` touches the run folder `dir`: loads the dataset and checks the journal's
+/// fingerprint against this config and dataset (pipeline/fingerprint.h). Throws InputError
+/// naming what changed, so a refused resume leaves the folder as it was.
+void check_resumable(const LoadedConfig& loaded, const ResolvedPipeline& pipeline,
+                     const std::filesystem::path& dir);
+
 /// From complete pair records to every matrix, table and figure of the analysis.
 /// Throws SolverError naming a pair that failed in both directions.
 void finish_analysis(const std::vector<Specimen>& specimens, const std::vector<PairRecord>& records,

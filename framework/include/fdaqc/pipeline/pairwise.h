@@ -18,6 +18,7 @@ namespace fdaqc {
 
 class ProgressReporter;
 class RunFolder;
+struct RunFingerprint;
 
 /// One ordered pair's outcome, one journal line.
 struct PairRecord {
@@ -50,8 +51,11 @@ struct PairwiseOptions {
   bool use_landmarks = true;
   int threads = 1;
   Shard shard;
-  std::filesystem::path journal;  ///< JSON-lines journal (appended); empty = none
+  std::filesystem::path journal;  ///< JSON-lines journal; empty = none
   bool resume = false;            ///< skip pairs already in the journal
+  /// Written as the journal's first line; on resume the journal's header must match it, else
+  /// InputError names what changed. Required for resume.
+  const RunFingerprint* fingerprint = nullptr;
 };
 
 struct PairwiseResult {

@@ -27,7 +27,8 @@ class RunFolder {
   explicit RunFolder(std::filesystem::path dir);
 
   const std::filesystem::path& path() const { return dir_; }
-  /// Path of a result file inside the run folder (parents created).
+  /// Path of a result file inside the run folder (parents created). Throws InputError if
+  /// `relative` is empty, absolute or has a ".." component.
   std::filesystem::path file(const std::string& relative) const;
 
   /// Writes `config.resolved.yaml` (the config with every default filled in).
