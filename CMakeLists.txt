@@ -28,6 +28,15 @@ if(FDAQC_NATIVE)
   add_compile_options(-march=native)
 endif()
 
+# Fuzz targets (tests/fuzz, scripts/fuzz.sh, docs/reliability.md). With clang every library is
+# instrumented for libFuzzer and built with ASan and UBSan.
+option(FDAQC_BUILD_FUZZERS "Build the libFuzzer targets of tests/fuzz (clang)" OFF)
+if(FDAQC_BUILD_FUZZERS AND CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(FdaqcDependencies)
 
@@ -40,4 +49,7 @@ endif()
 if(FDAQC_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(FDAQC_BUILD_FUZZERS)
+  add_subdirectory(tests/fuzz)
 endif()

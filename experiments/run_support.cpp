@@ -61,6 +61,9 @@ std::filesystem::path execute_run(const LoadedConfig& loaded_in, const RunReques
   pipeline.resolved["threads"] = loaded.config.threads;
 
   if (!request.shard.empty()) Shard::parse(request.shard);  // fail before writing anything
+  if (!request.shard.empty() && loaded.config.task != "analyze")
+    throw ConfigError("--shard " + request.shard + ": only the analyze task runs in shards (" +
+                      loaded.file + " has task '" + loaded.config.task + "')");
   if (request.resume && request.out.empty())
     throw ConfigError("--resume needs --out DIR, the folder of the run to resume");
   const std::filesystem::path dir =

@@ -370,6 +370,11 @@ TEST_CASE("degenerate outlines are named with the specimen", "[e2e][reliability]
   r = run_cli("map " + q(sliver) + " " + q(c0) + " --out " + q(tmp.path() / "b"));
   CHECK(r.exit_code == 1);
   CHECK_THAT(r.output, Catch::Matchers::Contains("outline is a sliver"));
+  // The file is named once, not "sliver.csv: sliver.csv: ...".
+  const std::string first = r.output.substr(r.output.find("error: "));
+  const std::string name = sliver.string();
+  CHECK(first.find(name) != std::string::npos);
+  CHECK(first.find(name, first.find(name) + 1) == std::string::npos);
 }
 
 TEST_CASE("config mistakes get the valid choices, not a YAML library error", "[e2e][reliability]") {
@@ -408,4 +413,35 @@ TEST_CASE("an outline landmark index of INT_MIN with index base 1 is refused, no
   CHECK(r.exit_code == 1);
   CHECK_THAT(r.output, Catch::Matchers::Contains(
                            "lm.csv:2: point index '-2147483648' is not a valid outline index"));
+}
+
+TEST_CASE("unique labels skip PERMANOVA instead of aborting the analysis", "[e2e][reliability]") {
+  fdaqc::test::TempDir tmp("reliability-labels");
+  const auto images = fdaqc::test::source_path("data/mpeg7/images");
+  {
+    std::ofstream out(tmp.path() / "m.csv");
+    out << "id,outline,label\n";
+    for (const char* id : {"Bone-1", "Heart-1", "apple-1"})
+      out << id << "," << (images / (std::string(id) + ".png")).string() << "," << id << "\n";
+  }
+  const auto cfg = config(tmp.path(), "run.yaml", tmp.path() / "m.csv");
+  const auto r = run_cli("analyze " + q(cfg) + " --out " + q(tmp.path() / "k"));
+  INFO(r.output);
+  CHECK(r.exit_code == 0);
+  CHECK(fs::exists(tmp.path() / "k/scores.csv"));
+  CHECK_THAT(slurp(tmp.path() / "k/run.log"),
+             Catch::Matchers::Contains("permanova: skipped, every specimen has its own label"));
+}
+
+TEST_CASE("--shard on a task other than analyze is refused, not ignored", "[e2e][reliability]") {
+  fdaqc::test::TempDir tmp("reliability-shard");
+  const auto m = manifest(tmp.path(), "m.csv");
+  spit(tmp.path() / "map.yaml", "task: map\ndataset: {manifest: " + m.string() +
+                                    ", n_samples: 64}\nmap: {source: Bone-1, target: Bone-2}\n");
+  const auto r =
+      run_cli("run " + q(tmp.path() / "map.yaml") + " --shard 0/2 --out " + q(tmp.path() / "o"));
+  INFO(r.output);
+  CHECK(r.exit_code == 1);
+  CHECK_THAT(r.output, Catch::Matchers::Contains("only the analyze task runs in shards"));
+  CHECK_FALSE(fs::exists(tmp.path() / "o"));
 }

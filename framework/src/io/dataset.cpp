@@ -3,6 +3,7 @@
 #include <cmath>
 #include <map>
 #include <sstream>
+#include <string_view>
 
 #include "fdaqc/config/yaml_fields.h"
 #include "fdaqc/core/errors.h"
@@ -541,7 +542,9 @@ Specimen load_specimen(const std::string& spec, const DatasetOptions& options,
   }
   try {
     return load_entry(e, cache, n);
-  } catch (const Error&) {
+  } catch (const Error& error) {
+    // A message that already starts with the file is not prefixed twice ("a.csv: a.csv: ...").
+    if (std::string_view(error.what()).rfind(spec, 0) == 0) throw;
     rethrow_with(spec + ": ");
   }
 }

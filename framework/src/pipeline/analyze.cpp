@@ -175,8 +175,14 @@ void finish_analysis(const std::vector<Specimen>& specimens, const std::vector<P
          << perm_options.seed << "," << num(r.pseudo_f) << "," << num(r.r_squared) << ","
          << num(r.p_value) << "\n";
   };
+  // PERMANOVA needs at least 2 groups and more specimens than groups (some group with 2 or
+  // more members); without them the rest of the analysis still stands.
   const bool several_groups = label_names.size() > 1;
-  if (several_groups) {
+  const bool replicated = label_names.size() < labels.size();
+  if (several_groups && !replicated)
+    folder.log("permanova: skipped, every specimen has its own label (" +
+               std::to_string(labels.size()) + " groups of 1)");
+  if (several_groups && replicated) {
     add_perm("d_combined_best_beta", sweep.best_beta, sweep.best_dissimilarity);
     add_perm("d_fda_normalised", 1.0, fda_n);
     add_perm("d_qc_normalised", 0.0, qc_n);

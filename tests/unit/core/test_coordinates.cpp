@@ -13,6 +13,7 @@
 #include "fdaqc/core/text.h"
 #include "fdaqc/curve/resample.h"
 #include "fdaqc/curve/srvf.h"
+#include "fdaqc/io/validation.h"
 #include "fdaqc/pipeline/map_pair.h"
 #include "plugins/register_builtin.h"
 
@@ -196,4 +197,30 @@ TEST_CASE("UTF-8 is checked and messages quote short excerpts", "[core][text]") 
                     Catch::Matchers::Contains("f.csv:2: not valid UTF-8 (byte 0xE9 at column 3"));
   CHECK(excerpt(std::string(1000000, 'a')).size() < 70);
   CHECK(excerpt("a\rb") == "a?b");
+}
+
+TEST_CASE("the landmark duplicate check finds the first coinciding pair of a large set",
+          "[io][landmarks]") {
+  Landmarks lm;
+  const int n = 20000;
+  lm.points.resize(n, 2);
+  lm.missing.assign(n, false);
+  for (int k = 0; k < n; ++k)  // distinct points on a spiral, many sharing an x column
+    lm.points.row(k) << std::round(std::cos(k * 0.01) * k * 0.001 * 64) / 64.0,
+        std::sin(k * 0.01) * k * 0.001 + k * 1e-7;
+  CHECK_NOTHROW(io::check_duplicate_landmarks(lm, "s", 0.0));
+  lm.points.row(17000) = lm.points.row(300);
+  lm.points.row(19000) = lm.points.row(12000);
+  CHECK_THROWS_WITH(io::check_duplicate_landmarks(lm, "s", 0.0),
+                    Catch::Matchers::Contains("landmark index 300 and landmark index 17000"));
+  // With a tolerance, a near pair counts; a missing landmark never does.
+  Landmarks two;
+  two.points.resize(3, 2);
+  two.points << 0, 0, 5, 5, 0.05, 0;
+  two.missing = {false, false, false};
+  CHECK_NOTHROW(io::check_duplicate_landmarks(two, "s", 0.01));
+  CHECK_THROWS_WITH(io::check_duplicate_landmarks(two, "s", 0.1),
+                    Catch::Matchers::Contains("landmark index 0 and landmark index 2"));
+  two.missing = {false, false, true};
+  CHECK_NOTHROW(io::check_duplicate_landmarks(two, "s", 0.1));
 }

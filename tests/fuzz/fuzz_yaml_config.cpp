@@ -1,0 +1,13 @@
+// libFuzzer target: run configs (config/run_config.h) and their plugin slots.
+#include "fdaqc/config/run_config.h"
+#include "fdaqc/pipeline/resolve.h"
+#include "fuzz_support.h"
+#include "plugins/register_builtin.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  return fdaqc::fuzz::run([&] {
+    const std::string text(reinterpret_cast<const char*>(data), size);
+    const auto loaded = fdaqc::parse_run_config(text, "fuzz.yaml", "/nonexistent", {});
+    (void)fdaqc::resolve_pipeline(loaded, fdaqc::builtin_registries());
+  });
+}
