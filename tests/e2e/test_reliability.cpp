@@ -433,7 +433,7 @@ TEST_CASE("unique labels skip PERMANOVA instead of aborting the analysis", "[e2e
              Catch::Matchers::Contains("permanova: skipped, every specimen has its own label"));
 }
 
-TEST_CASE("--shard on a task other than analyze is refused, not ignored", "[e2e][reliability]") {
+TEST_CASE("shards on a task other than analyze are refused, not ignored", "[e2e][reliability]") {
   fdaqc::test::TempDir tmp("reliability-shard");
   const auto m = manifest(tmp.path(), "m.csv");
   spit(tmp.path() / "map.yaml", "task: map\ndataset: {manifest: " + m.string() +
