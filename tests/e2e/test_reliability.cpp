@@ -445,3 +445,48 @@ TEST_CASE("shards on a task other than analyze are refused, not ignored", "[e2e]
   CHECK_THAT(r.output, Catch::Matchers::Contains("only the analyze task runs in shards"));
   CHECK_FALSE(fs::exists(tmp.path() / "o"));
 }
+
+TEST_CASE("an image with more pixels than the limit is refused before it is decoded",
+          "[e2e][reliability]") {
+  fdaqc::test::TempDir tmp("reliability-pixels");
+  // A PNG signature and an IHDR chunk claiming 16000 x 16000 (the rest is missing: nothing is
+  // decoded, the size alone is refused).
+  std::string png = "\x89PNG\r\n\x1a\n";
+  png += std::string("\0\0\0\x0dIHDR", 8);
+  png += std::string("\0\0\x3e\x80\0\0\x3e\x80\x08\0\0\0\0", 13);
+  spit(tmp.path() / "big.png", png);
+  spit(tmp.path() / "m.csv", "id,outline\nbig," + (tmp.path() / "big.png").string() + "\n");
+  auto r = run_cli("inspect " + q(tmp.path() / "m.csv") + " --out " + q(tmp.path() / "a"));
+  INFO(r.output);
+  CHECK(r.exit_code == 1);
+  CHECK_THAT(r.output, Catch::Matchers::Contains(
+                           "image is 16000 x 16000 = 256000000 pixels, more than the limit of "
+                           "100000000 (set FDAQC_MAX_IMAGE_PIXELS to raise it)"));
+  // The limit is configurable; a real image over a lowered limit is refused as well.
+  r = run_shell("FDAQC_MAX_IMAGE_PIXELS=1000 '" + std::string(FDAQC_CLI) + "' inspect " +
+                q(fdaqc::test::source_path("data/mpeg7/manifest.csv")) + " --out " +
+                q(tmp.path() / "b"));
+  CHECK(r.exit_code == 1);
+  CHECK_THAT(r.output, Catch::Matchers::Contains("more than the limit of 1000"));
+}
+
+TEST_CASE("a specimen with more landmarks than the limit is refused", "[e2e][reliability]") {
+  fdaqc::test::TempDir tmp("reliability-landmarks");
+  const auto c0 = circle_csv(tmp.path(), "c0.csv", 0.0);
+  {
+    std::ofstream lm(tmp.path() / "lm.csv");
+    lm << "id,x,y\n";
+    for (int k = 0; k < 30; ++k) lm << "c0," << 0.01 * k << "," << 0.005 * k << "\n";
+  }
+  spit(tmp.path() / "m.csv",
+       "id,outline,landmarks\nc0," + c0.string() + "," + (tmp.path() / "lm.csv").string() + "\n");
+  auto r = run_shell("FDAQC_MAX_LANDMARKS=20 '" + std::string(FDAQC_CLI) + "' inspect " +
+                     q(tmp.path() / "m.csv") + " --out " + q(tmp.path() / "a"));
+  INFO(r.output);
+  CHECK(r.exit_code == 1);
+  CHECK_THAT(r.output, Catch::Matchers::Contains(
+                           "30 landmarks, more than the limit of 20 (set FDAQC_MAX_LANDMARKS"));
+  r = run_cli("inspect " + q(tmp.path() / "m.csv") + " --out " + q(tmp.path() / "b"));
+  INFO(r.output);
+  CHECK(r.exit_code == 0);
+}

@@ -1,6 +1,7 @@
 #include "fdaqc/io/dataset.h"
 
 #include <cmath>
+#include <cstdlib>
 #include <map>
 #include <sstream>
 #include <string_view>
@@ -18,6 +19,8 @@ namespace fdaqc::io {
 namespace fs = std::filesystem;
 
 namespace {
+
+Eigen::Index max_landmarks();  // below
 
 /// `path#selector` resolved against `base`. A '#' that is part of an existing file name is not
 /// a selector.
@@ -327,6 +330,12 @@ Specimen load_entry(const Entry& e, Cache& cache, SpecimenLoadNote& note) {
     note.reversed = true;
     for (int& i : outline_idx) i = reversed_index(i, static_cast<int>(curve.size()));
   }
+  // Every landmark is a fixed vertex of the mesh and a constraint of each map: a limit keeps
+  // a mistaken file (a whole outline given as landmarks) from hours of meshing.
+  if (const Eigen::Index limit = max_landmarks(); lm.size() > limit)
+    throw InputError(lm_where + ": " + std::to_string(lm.size()) +
+                     " landmarks, more than the limit of " + std::to_string(limit) +
+                     " (set FDAQC_MAX_LANDMARKS to raise it)");
   note.adjustments = check_landmarks(curve, lm, lm_where, o.landmarks);
 
   sp.outline = std::move(curve);
@@ -334,6 +343,17 @@ Specimen load_entry(const Entry& e, Cache& cache, SpecimenLoadNote& note) {
   sp.outline_landmark_indices = std::move(outline_idx);
   sp.frame = frame;
   return sp;
+}
+
+/// Largest number of landmarks per specimen (docs/reliability.md): 10,000 by default, the
+/// environment variable FDAQC_MAX_LANDMARKS overrides it.
+Eigen::Index max_landmarks() {
+  if (const char* v = std::getenv("FDAQC_MAX_LANDMARKS")) {
+    char* end = nullptr;
+    const long long n = std::strtoll(v, &end, 10);
+    if (end != v && *end == '\0' && n > 0) return static_cast<Eigen::Index>(n);
+  }
+  return 10000;
 }
 
 /// Re-throws an fdaqc error with a prefix, keeping its type.

@@ -1,5 +1,9 @@
 #include "fdaqc/io/image.h"
 
+#include <cstdint>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -9,11 +13,50 @@
 
 namespace fdaqc::io {
 
+namespace {
+
+// Largest image decoded (docs/reliability.md): 1e8 pixels (e.g. 12000 x 8000) by default, the
+// environment variable FDAQC_MAX_IMAGE_PIXELS overrides it. A 300 KB PNG can claim
+// 16000 x 16000 pixels and decode to 2.5 GB.
+std::uint64_t max_image_pixels() {
+  if (const char* v = std::getenv("FDAQC_MAX_IMAGE_PIXELS")) {
+    char* end = nullptr;
+    const unsigned long long n = std::strtoull(v, &end, 10);
+    if (end != v && *end == '\0' && n > 0) return n;
+  }
+  return 100000000ULL;
+}
+
+void check_pixel_count(const std::filesystem::path& path, std::uint64_t w, std::uint64_t h) {
+  const std::uint64_t limit = max_image_pixels();
+  if (w * h > limit)
+    throw InputError(path.string() + ": image is " + std::to_string(w) + " x " + std::to_string(h) +
+                     " = " + std::to_string(w * h) + " pixels, more than the limit of " +
+                     std::to_string(limit) + " (set FDAQC_MAX_IMAGE_PIXELS to raise it)");
+}
+
+// A PNG's size from its IHDR chunk, checked before anything is decoded.
+void check_png_header(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  unsigned char b[24] = {};
+  if (!in.read(reinterpret_cast<char*>(b), sizeof b)) return;
+  static const unsigned char sig[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
+  if (std::memcmp(b, sig, 8) != 0 || std::memcmp(b + 12, "IHDR", 4) != 0) return;
+  auto be32 = [&](int o) {
+    return (std::uint64_t(b[o]) << 24) | (std::uint64_t(b[o + 1]) << 16) |
+           (std::uint64_t(b[o + 2]) << 8) | std::uint64_t(b[o + 3]);
+  };
+  check_pixel_count(path, be32(16), be32(20));
+}
+
+}  // namespace
+
 GreyImage read_grey_image(const std::filesystem::path& path) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) throw IOError(path.string() + ": file not found");
   if (std::filesystem::is_directory(path, ec))
     throw IOError(path.string() + ": is a directory, expected an image file");
+  check_png_header(path);
   cv::Mat grey;
   try {
     grey = cv::imread(path.string(), cv::IMREAD_GRAYSCALE);
@@ -22,6 +65,8 @@ GreyImage read_grey_image(const std::filesystem::path& path) {
   }
   if (grey.empty())
     throw IOError(path.string() + ": not a readable image (unknown format or corrupt file)");
+  check_pixel_count(path, static_cast<std::uint64_t>(grey.cols),
+                    static_cast<std::uint64_t>(grey.rows));
   GreyImage out(grey.cols, grey.rows);
   for (int y = 0; y < grey.rows; ++y)
     std::copy(grey.ptr<std::uint8_t>(y), grey.ptr<std::uint8_t>(y) + grey.cols,
