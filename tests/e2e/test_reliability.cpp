@@ -490,3 +490,22 @@ TEST_CASE("a specimen with more landmarks than the limit is refused", "[e2e][rel
   INFO(r.output);
   CHECK(r.exit_code == 0);
 }
+
+TEST_CASE("a clusterer that cannot cluster the dataset fails before the pairs are computed",
+          "[e2e][reliability]") {
+  fdaqc::test::TempDir tmp("reliability-spectral");
+  const auto images = fdaqc::test::source_path("data/mpeg7/images");
+  {
+    std::ofstream out(tmp.path() / "m.csv");
+    out << "id,outline,label\n";
+    for (const char* id : {"Bone-1", "Heart-1", "apple-1"})
+      out << id << "," << (images / (std::string(id) + ".png")).string() << "," << id << "\n";
+  }
+  const auto cfg = config(tmp.path(), "run.yaml", tmp.path() / "m.csv");
+  const auto r = run_cli("analyze " + q(cfg) + " --set clusterer.type=spectral" +
+                         " --set clusterer.params.k=4 --out " + q(tmp.path() / "k"));
+  INFO(r.output);
+  CHECK(r.exit_code == 1);
+  CHECK_THAT(r.output, Catch::Matchers::Contains("spectral: k = 4 exceeds the 3 specimens"));
+  CHECK_FALSE(fs::exists(tmp.path() / "k/pairs.journal.jsonl"));
+}

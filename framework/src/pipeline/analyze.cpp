@@ -225,6 +225,21 @@ void finish_analysis(const std::vector<Specimen>& specimens, const std::vector<P
 void run_analyze(const LoadedConfig& loaded, const ResolvedPipeline& pipeline,
                  const AnalyzeRequest& request, RunFolder& folder) {
   const std::vector<Specimen> specimens = load_specimens(loaded, folder);
+  // A clusterer that cannot handle this many specimens (spectral k > n) must fail now, not
+  // after every map is computed: it is tried on a small valid dissimilarity of the same size
+  // (d_ij = |i - j|).
+  if (specimens.size() >= 2) {  // fewer: run_pairwise names the problem
+    const auto n = static_cast<Eigen::Index>(specimens.size());
+    Eigen::MatrixXd line(n, n);
+    for (Eigen::Index i = 0; i < n; ++i)
+      for (Eigen::Index j = 0; j < n; ++j) line(i, j) = std::abs(static_cast<double>(i - j));
+    try {
+      (void)pipeline.clusterer->cluster(line);
+    } catch (const InputError& e) {
+      throw ConfigError(loaded.file + ": clusterer " + loaded.config.clusterer.type +
+                        " cannot cluster the " + std::to_string(n) + " specimens: " + e.what());
+    }
+  }
   PairwiseOptions options;
   options.n_samples = loaded.config.dataset.n_samples;
   options.use_landmarks = loaded.config.dataset.use_landmarks;
