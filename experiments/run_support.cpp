@@ -59,12 +59,19 @@ std::filesystem::path execute_run(const LoadedConfig& loaded_in, const RunReques
   pipeline.resolved["threads"] = loaded.config.threads;
 
   if (!request.shard.empty()) Shard::parse(request.shard);  // fail before writing anything
+  if (!request.shard.empty() && loaded.config.task != "analyze")
+    throw ConfigError("--shard " + request.shard + ": only the analyze task runs in shards (" +
+                      loaded.file + " has task '" + loaded.config.task + "')");
   if (request.resume && request.out.empty())
     throw ConfigError("--resume needs --out DIR, the folder of the run to resume");
   const std::filesystem::path dir =
       request.out.empty()
           ? std::filesystem::path("runs") / (default_name + "-" + compact_timestamp())
           : std::filesystem::path(request.out);
+  // A resume that would reuse pairs of another config or dataset is refused before the folder
+  // is touched.
+  if (request.resume && loaded.config.task == "analyze" && request.merge_from.empty())
+    check_resumable(loaded, pipeline, dir);
   RunFolder folder(dir);
   folder.write_resolved_config(pipeline.resolved);
   Provenance provenance;
@@ -96,11 +103,24 @@ std::filesystem::path execute_run(const LoadedConfig& loaded_in, const RunReques
       throw ConfigError(loaded.file + ": task '" + task + "' is not available yet");
     }
   } catch (const std::exception& e) {
+    // The first error is the one reported; failing to record it (full disk) must not hide it.
     folder.log(std::string("error: ") + e.what());
-    folder.finish("failed");
+    try {
+      folder.finish("failed");
+    } catch (const std::exception& f) {
+      std::cerr << "fdaqc: warning: " << f.what() << "\n";
+    }
     throw;
   }
-  folder.finish("success");
+  try {
+    folder.finish("success");
+  } catch (const std::exception&) {
+    try {
+      folder.finish("failed");
+    } catch (const std::exception&) {
+    }
+    throw;
+  }
   std::cerr << "fdaqc: results in " << dir.string() << "\n";
   return dir;
 }

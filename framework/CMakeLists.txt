@@ -8,7 +8,8 @@
 # `interfaces` and `registry` are header-only (INTERFACE) libraries.
 
 fdaqc_add_module(core
-  SOURCES atomic_file.cpp closed_curve.cpp landmarks.cpp options.cpp record_io.cpp status.cpp
+  SOURCES atomic_file.cpp closed_curve.cpp file_names.cpp landmarks.cpp options.cpp record_io.cpp
+          status.cpp text.cpp
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json)
 
 fdaqc_add_module(curve
@@ -63,7 +64,7 @@ fdaqc_add_module(registry INTERFACE
 # provenance.json (run_folder.cpp); the libraries themselves are used by viz, io and curve.
 fdaqc_add_module(pipeline
   SOURCES ablation_columns.cpp ablation_config.cpp ablation_report.cpp ablation_run.cpp
-          analyze.cpp cluster_stage.cpp figures.cpp inspect.cpp map_pair.cpp map_task.cpp
+          analyze.cpp cluster_stage.cpp figures.cpp fingerprint.cpp inspect.cpp map_pair.cpp map_task.cpp
           morph_pair.cpp morph_run.cpp pairwise.cpp progress.cpp resolve.cpp run_folder.cpp
   PUBLIC config core interfaces morph registry Eigen3::Eigen nlohmann_json::nlohmann_json
          yaml-cpp

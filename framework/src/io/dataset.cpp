@@ -1,8 +1,10 @@
 #include "fdaqc/io/dataset.h"
 
 #include <cmath>
+#include <cstdlib>
 #include <map>
 #include <sstream>
+#include <string_view>
 
 #include "fdaqc/core/errors.h"
 #include "fdaqc/core/options.h"
@@ -17,6 +19,8 @@ namespace fdaqc::io {
 namespace fs = std::filesystem;
 
 namespace {
+
+Eigen::Index max_landmarks();  // below
 
 /// `path#selector` resolved against `base`. A '#' that is part of an existing file name is not
 /// a selector.
@@ -326,6 +330,12 @@ Specimen load_entry(const Entry& e, Cache& cache, SpecimenLoadNote& note) {
     note.reversed = true;
     for (int& i : outline_idx) i = reversed_index(i, static_cast<int>(curve.size()));
   }
+  // Every landmark is a fixed vertex of the mesh and a constraint of each map: a limit keeps
+  // a mistaken file (a whole outline given as landmarks) from hours of meshing.
+  if (const Eigen::Index limit = max_landmarks(); lm.size() > limit)
+    throw InputError(lm_where + ": " + std::to_string(lm.size()) +
+                     " landmarks, more than the limit of " + std::to_string(limit) +
+                     " (set FDAQC_MAX_LANDMARKS to raise it)");
   note.adjustments = check_landmarks(curve, lm, lm_where, o.landmarks);
 
   sp.outline = std::move(curve);
@@ -333,6 +343,17 @@ Specimen load_entry(const Entry& e, Cache& cache, SpecimenLoadNote& note) {
   sp.outline_landmark_indices = std::move(outline_idx);
   sp.frame = frame;
   return sp;
+}
+
+/// Largest number of landmarks per specimen (docs/reliability.md): 10,000 by default, the
+/// environment variable FDAQC_MAX_LANDMARKS overrides it.
+Eigen::Index max_landmarks() {
+  if (const char* v = std::getenv("FDAQC_MAX_LANDMARKS")) {
+    char* end = nullptr;
+    const long long n = std::strtoll(v, &end, 10);
+    if (end != v && *end == '\0' && n > 0) return static_cast<Eigen::Index>(n);
+  }
+  return 10000;
 }
 
 /// Re-throws an fdaqc error with a prefix, keeping its type.
@@ -541,7 +562,9 @@ Specimen load_specimen(const std::string& spec, const DatasetOptions& options,
   }
   try {
     return load_entry(e, cache, n);
-  } catch (const Error&) {
+  } catch (const Error& error) {
+    // A message that already starts with the file is not prefixed twice ("a.csv: a.csv: ...").
+    if (std::string_view(error.what()).rfind(spec, 0) == 0) throw;
     rethrow_with(spec + ": ");
   }
 }

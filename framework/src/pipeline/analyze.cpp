@@ -14,6 +14,7 @@
 #include "fdaqc/io/csv.h"
 #include "fdaqc/io/dataset.h"
 #include "fdaqc/pipeline/cluster_stage.h"
+#include "fdaqc/pipeline/fingerprint.h"
 #include "fdaqc/pipeline/progress.h"
 
 namespace fdaqc {
@@ -91,6 +92,21 @@ void finish_analysis(const std::vector<Specimen>& specimens, const std::vector<P
 void run_analyze(const LoadedConfig& loaded, const ResolvedPipeline& pipeline,
                  const AnalyzeRequest& request, RunFolder& folder) {
   const std::vector<Specimen> specimens = load_specimens(loaded, folder);
+  // A clusterer that cannot handle this many specimens (spectral k > n) must fail now, not
+  // after every map is computed: it is tried on a small valid dissimilarity of the same size
+  // (d_ij = |i - j|).
+  if (specimens.size() >= 2) {  // fewer: run_pairwise names the problem
+    const auto n = static_cast<Eigen::Index>(specimens.size());
+    Eigen::MatrixXd line(n, n);
+    for (Eigen::Index i = 0; i < n; ++i)
+      for (Eigen::Index j = 0; j < n; ++j) line(i, j) = std::abs(static_cast<double>(i - j));
+    try {
+      (void)pipeline.clusterer->cluster(line);
+    } catch (const InputError& e) {
+      throw ConfigError(loaded.file + ": clusterer " + loaded.config.clusterer.type +
+                        " cannot cluster the " + std::to_string(n) + " specimens: " + e.what());
+    }
+  }
   PairwiseOptions options;
   options.n_samples = loaded.config.dataset.n_samples;
   options.use_landmarks = loaded.config.dataset.use_landmarks;
@@ -98,6 +114,8 @@ void run_analyze(const LoadedConfig& loaded, const ResolvedPipeline& pipeline,
   options.shard = request.shard;
   options.resume = request.resume;
   options.journal = folder.file("pairs.journal.jsonl");
+  const RunFingerprint fingerprint = make_run_fingerprint(pipeline.resolved, specimens);
+  options.fingerprint = &fingerprint;
   const long n = static_cast<long>(specimens.size());
   long total = 0;
   for (long i = 0; i < n; ++i)
@@ -116,15 +134,28 @@ void run_analyze(const LoadedConfig& loaded, const ResolvedPipeline& pipeline,
   finish_analysis(specimens, result.records, loaded, pipeline, folder);
 }
 
+void check_resumable(const LoadedConfig& loaded, const ResolvedPipeline& pipeline,
+                     const std::filesystem::path& dir) {
+  const std::string manifest = resolve_path(loaded, loaded.config.dataset.manifest);
+  if (manifest.empty()) throw ConfigError(loaded.file + ": dataset.manifest is not set");
+  const auto specimens = io::load_dataset(manifest, loaded.config.dataset.loading);
+  check_journal(dir / "pairs.journal.jsonl", make_run_fingerprint(pipeline.resolved, specimens));
+}
+
 void merge_shards(const std::vector<std::filesystem::path>& shard_folders,
                   const LoadedConfig& loaded, const ResolvedPipeline& pipeline, RunFolder& folder) {
   const std::vector<Specimen> specimens = load_specimens(loaded, folder);
   const int n = static_cast<int>(specimens.size());
   std::map<std::pair<int, int>, PairRecord> by_pair;
+  // Every shard must have computed its pairs with this config and this dataset.
+  const RunFingerprint fingerprint = make_run_fingerprint(pipeline.resolved, specimens);
   for (const auto& dir : shard_folders) {
     const auto journal = dir / "pairs.journal.jsonl";
     if (!std::filesystem::exists(journal))
       throw InputError(journal.string() + ": no journal in this shard folder");
+    check_journal(journal, fingerprint,
+                  "merge shards computed with the config and dataset given to fdaqc merge; "
+                  "recompute this shard otherwise");
     for (const auto& r : read_journal(journal, pipeline.metric_names())) {
       if (r.i < 0 || r.i >= n || r.j < 0 || r.j >= n)
         throw InputError(journal.string() + ": pair outside the dataset");

@@ -340,6 +340,11 @@ void run_cluster_stage(const ClusterStageInput& input, const AnalysisOptions& op
          << perm_options.seed << "," << num(r.pseudo_f) << "," << num(r.r_squared) << ","
          << num(r.p_value) << "\n";
   };
+  // PERMANOVA needs at least 2 groups and more specimens than groups; without them the rest of
+  // the analysis still stands.
+  if (label_names.size() > 1 && n <= static_cast<int>(label_names.size()))
+    folder.log("permanova: skipped, every specimen has its own label (" + std::to_string(n) +
+               " groups of 1)");
   if (label_names.size() > 1 && n > static_cast<int>(label_names.size())) {
     add_perm("d_combined_best_beta", sweep.best_beta, sweep.best_dissimilarity);
     if (!single) {

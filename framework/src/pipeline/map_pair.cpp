@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <sstream>
 
 #include "fdaqc/core/errors.h"
 #include "fdaqc/core/stopwatch.h"
@@ -33,6 +34,20 @@ PreparedShape prepare_shape(const Specimen& specimen, int n_samples, const Meshe
     shape.mesh = mesher.mesh(shape.curve.original, shape.landmarks);
   } catch (const InputError& e) {
     throw InputError("specimen '" + specimen.id + "': " + e.what());
+  }
+  const TriMesh& mesh = shape.mesh.mesh;
+  // The QC map solves for the free vertices; a mesh made of fixed points only has none.
+  const auto fixed =
+      static_cast<Eigen::Index>(mesh.boundary_loop.size() + mesh.landmark_vertices.size());
+  if (mesh.n_vertices() <= fixed) {
+    const double area = std::abs(signed_area(shape.curve.original));
+    const double len = perimeter(shape.curve.original);
+    std::ostringstream msg;
+    msg.precision(3);
+    msg << "specimen '" << specimen.id << "': the outline is too thin to map at " << n_samples
+        << " boundary samples: its mesh has no interior vertex (4*pi*area/perimeter^2 = "
+        << 4.0 * M_PI * area / (len * len) << ", a sliver); use more dataset.n_samples";
+    throw InputError(msg.str());
   }
   shape.mesh_ms = ms_since(start);
   return shape;
