@@ -1,6 +1,6 @@
-// Whole pairwise analysis benchmark (SPEC §9: "the whole 48-shape pairwise analysis (2,256
-// maps, β sweep, clustering) ≤ 30 s on 2 cores, and time ∝ pairs"). Runs what
-// `fdaqc analyze` runs — load, shape preparation (resampling, SRVF, meshing), every ordered pair
+// Whole pairwise analysis benchmark (docs/method.md §9: "the whole 48-shape pairwise analysis
+// (2,256 maps, β sweep, clustering) ≤ 30 s on 2 cores, and time ∝ pairs"). Runs what `fdaqc
+// analyze` runs — load, shape preparation (resampling, SRVF, meshing), every ordered pair
 // (registration, LBS, overlap correction, metrics), then matrices, β sweep, clustering,
 // PERMANOVA, MDS and figures — on
 //   * 12, 24 and 48 Kew leaves (configs/examples/kew_leaves_analysis.yaml; 2 leaves of every

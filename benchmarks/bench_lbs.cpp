@@ -1,5 +1,5 @@
-// LBS benchmark (SPEC §9): for every registered Beltrami solver, on triangulated disks of ~1k,
-// 5k and 20k vertices with 20 interior landmarks: prepare (pattern + symbolic analysis), first
+// LBS benchmark (docs/method.md §9): for every registered Beltrami solver, on triangulated disks of
+// ~1k, 5k and 20k vertices with 20 interior landmarks: prepare (pattern + symbolic analysis), first
 // solve (numeric factorisation + solve), new μ (refill + refactor + solve) and new boundary
 // values only (solve with the factorisation reused). Median of repeated runs, milliseconds of
 // thread CPU time (the machine is shared; the benchmark is single-threaded). Prints a Markdown

@@ -1,5 +1,5 @@
-// fdaqc_bench: one executable for every benchmark (SPEC §9). Each benchmark file defines one
-// entry `int bench_<name>(int argc, char** argv)`; add yours to the table below.
+// fdaqc_bench: one executable for every benchmark (docs/method.md §9). Each benchmark file defines
+// one entry `int bench_<name>(int argc, char** argv)`; add yours to the table below.
 #include <cstdio>
 #include <cstring>
 #include <string>
@@ -18,13 +18,15 @@ struct Entry {
 };
 
 const Entry kEntries[] = {
-    {"registration", bench_registration, "DP kernel and registrars on MPEG-7 pairs (SPEC §9)"},
+    {"registration", bench_registration,
+     "DP kernel and registrars on MPEG-7 pairs (docs/method.md §9)"},
     {"lbs", bench_lbs,
-     "LBS analyse / factor / solve per Beltrami solver at 1k/5k/20k vertices (SPEC §9)"},
+     "LBS analyse / factor / solve per Beltrami solver at 1k/5k/20k vertices (docs/method.md §9)"},
     {"map", bench_map,
      "whole FDA-QC map on shipped shapes, stages timed (registration, meshing, LBS, correction)"},
     {"analysis", bench_analysis,
-     "whole pairwise analysis: 12/24/48 Kew leaves (time vs pairs) and 28 bee wings (SPEC §9)"},
+     "whole pairwise analysis: 12/24/48 Kew leaves (time vs pairs) and 28 bee wings "
+     "(docs/method.md §9)"},
 };
 
 void usage() {

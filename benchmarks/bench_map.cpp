@@ -1,5 +1,5 @@
-// Whole FDA-QC map benchmark (SPEC §9: "a whole FDA-QC map without overlaps ≤ 15 ms including
-// registration and meshing amortised per shape"). On shipped shapes (Kew leaves without
+// Whole FDA-QC map benchmark (docs/method.md §9: "a whole FDA-QC map without overlaps ≤ 15 ms
+// including registration and meshing amortised per shape"). On shipped shapes (Kew leaves without
 // landmarks, bee wings with their 19 vein landmarks) every ordered pair of K shapes is mapped
 // exactly as the pairwise engine does it (one LbsSystems per source, reused for its targets),
 // and each stage is timed in thread CPU time:
@@ -217,7 +217,7 @@ int bench_map(int argc, char** argv) {
         solver.systems.clear();  // the previous source's systems are gone with its LbsSystems
         LbsSystems systems = make_lbs_systems(src, solver);
         // Vertices pinned by the hard constraints: a flipped face with all three of them
-        // pinned cannot be repaired by any μ (SPEC §5), whatever the corrector does.
+        // pinned cannot be repaired by any μ (docs/method.md §5), whatever the corrector does.
         std::vector<char> pinned(static_cast<size_t>(src.mesh.mesh.n_vertices()), 0);
         for (int v : src.mesh.mesh.boundary_loop) pinned[static_cast<size_t>(v)] = 1;
         for (int v : src.mesh.mesh.landmark_vertices) pinned[static_cast<size_t>(v)] = 1;

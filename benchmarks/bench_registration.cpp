@@ -1,4 +1,4 @@
-// Registration benchmarks (SPEC §9): one DP at N × M, and every registrar on ≥ 100 MPEG-7
+// Registration benchmarks (docs/method.md §9): one DP at N × M, and every registrar on ≥ 100 MPEG-7
 // pairs (half within-class) from data/fdasrsf_mpeg7_curves, scored against full_dp.
 // Usage: fdaqc_bench registration [--pairs P] [--sizes 200,400] [--skip-dp] [--skip-pairs]
 //        [--only NAME[,NAME...] [--params '{key: value}']] [--ref-params '{key: value}']

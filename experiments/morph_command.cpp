@@ -1,5 +1,5 @@
 // `fdaqc morph SOURCE TARGET --steps K --out DIR`: the FDA-QC morph of one pair (paper §3.2,
-// SPEC §6): frames f_τ at τ = k/K with meshes, growth fields, figures and a summary.
+// docs/method.md §6): frames f_τ at τ = k/K with meshes, growth fields, figures and a summary.
 #include <iostream>
 
 #include <nlohmann/json.hpp>

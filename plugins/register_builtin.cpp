@@ -29,25 +29,35 @@
 namespace fdaqc {
 
 void register_builtin(Registries& r) {
-  // Registrars (SPEC §3.5).
+  // Registrars (docs/method.md §3.5).
 #ifdef FDAQC_HAVE_CERES  // optional: plugins/CMakeLists.txt builds it only with Ceres
-  r.registrars.add<CeresContinuousRegistrar>("ceres_continuous", "DP result refined by L-BFGS on the exact inner product (theta, shift, warp)");
+  r.registrars.add<CeresContinuousRegistrar>(
+      "ceres_continuous",
+      "DP result refined by L-BFGS on the exact inner product (theta, shift, warp)");
 #endif
   r.registrars.add<FullDpRegistrar>("full_dp", "DP at every seed + rotation refit (reference)");
-  r.registrars.add<ShiftSparseDpRegistrar>("shift_sparse_dp", "rigid + sparse seeds + seed hill-climbing with strip DPs");
-  // Meshers (SPEC §4).
-  r.meshers.add<DistMesh>("distmesh", "Persson-Strang DistMesh, fixed outline and landmarks (paper)");
-  r.meshers.add<CgalDelaunay>("cgal_delaunay", "CGAL Mesh_2 Delaunay refinement + Lloyd, outline kept");
-  // Beltrami solvers (SPEC §5).
-  r.beltrami_solvers.add<LbsCholmod>("lbs_cholmod", "direct LBS, CHOLMOD LDL^T/LL^T, analysis cached");
+  r.registrars.add<ShiftSparseDpRegistrar>(
+      "shift_sparse_dp", "rigid + sparse seeds + seed hill-climbing with strip DPs");
+  // Meshers (docs/method.md §4).
+  r.meshers.add<DistMesh>("distmesh",
+                          "Persson-Strang DistMesh, fixed outline and landmarks (paper)");
+  r.meshers.add<CgalDelaunay>("cgal_delaunay",
+                              "CGAL Mesh_2 Delaunay refinement + Lloyd, outline kept");
+  // Beltrami solvers (docs/method.md §5).
+  r.beltrami_solvers.add<LbsCholmod>("lbs_cholmod",
+                                     "direct LBS, CHOLMOD LDL^T/LL^T, analysis cached");
   r.beltrami_solvers.add<LbsIterative>("lbs_iterative", "LBS by preconditioned CG, warm-started");
-  // Overlap correctors (SPEC §5).
-  r.overlap_correctors.add<TruncateSmooth>("truncate_smooth", "paper: truncate |mu|>=1, mean-|mu| smoothing, soft fallback");
+  // Overlap correctors (docs/method.md §5).
+  r.overlap_correctors.add<TruncateSmooth>(
+      "truncate_smooth", "paper: truncate |mu|>=1, mean-|mu| smoothing, soft fallback");
   r.overlap_correctors.add<TruncateOnly>("truncate_only", "ablation: truncation without smoothing");
-  r.overlap_correctors.add<LaplacianSmooth>("laplacian_smooth", "truncate |mu|>=1, Laplacian smoothing of mu (QCLR), soft fallback");
+  r.overlap_correctors.add<LaplacianSmooth>(
+      "laplacian_smooth", "truncate |mu|>=1, Laplacian smoothing of mu (QCLR), soft fallback");
   r.overlap_correctors.add<NoCorrection>("none", "ablation: mu = 0 map, overlaps reported");
-  r.overlap_correctors.add<StrategyCorrector<DampedTruncation>>("damped_truncation", "example: truncate_smooth's step under-relaxed, (1-w) mu_solved + w I(mu)");
-  // Metrics (SPEC §7).
+  r.overlap_correctors.add<StrategyCorrector<DampedTruncation>>(
+      "damped_truncation",
+      "example: truncate_smooth's step under-relaxed, (1-w) mu_solved + w I(mu)");
+  // Metrics (docs/method.md §7).
   r.metrics.add<DFdaMetric>("d_fda", "elastic SRVF boundary distance of the registration");
   r.metrics.add<DQcMetric>("d_qc", "mean |mu| over the faces of the source mesh");
   r.metrics.add<TeichmullerSupMetric>("teichmuller_sup", "1/2 log K with K from sup |mu|");
@@ -55,7 +65,7 @@ void register_builtin(Registries& r) {
   r.metrics.add<LandmarkResidualMetric>("landmark_residual",
                                         "max or mean landmark residual of the map");
   r.metrics.add<AreaChangeMetric>("area_change", "|log area ratio| of the map, whole or per face");
-  // Clusterers (SPEC §7).
+  // Clusterers (docs/method.md §7).
   r.clusterers.add<GenCommunitiesClusterer>(
       "gen_communities", "kernel + adaptive thresholding + generalized Erdos number communities");
   r.clusterers.add<SpectralClusterer>("spectral",

@@ -23,8 +23,8 @@ bool all_zero(const BeltramiField& mu) {
 /// One prepared system: the reduced pattern, CHOLMOD's symbolic factor (analysed once), the
 /// numeric factor of μ = 0 and the numeric factor of the last other μ. The μ = 0 factor is kept
 /// apart because every map of a pairwise run starts with a μ = 0 solve on the same source
-/// (SPEC §5 "reuse in pairwise runs"): after an overlap correction the next target then needs no
-/// refactorisation.
+/// (docs/method.md §5 "reuse in pairwise runs"): after an overlap correction the next target then
+/// needs no refactorisation.
 class CholmodSystem final : public BeltramiSystem {
  public:
   CholmodSystem(const TriMesh& mesh, const std::vector<int>& constrained,

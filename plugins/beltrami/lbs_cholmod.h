@@ -1,5 +1,5 @@
 #pragma once
-// `lbs_cholmod`: direct Linear Beltrami Solver on CHOLMOD (SPEC §5). prepare() builds the
+// `lbs_cholmod`: direct Linear Beltrami Solver on CHOLMOD (docs/method.md §5). prepare() builds the
 // reduced pattern and runs the symbolic analysis once per mesh + constraint set; solve() redoes
 // only the numeric factorisation when μ changed, and solves both coordinates with one
 // factorisation (two right-hand sides). CHOLMOD stays in the .cpp (PIMPL): no public header
@@ -15,8 +15,8 @@ class LbsCholmod final : public BeltramiSolver {
  public:
   struct Options {
     // Factorisation kind. simplicial = LDLᵀ (fastest for 2D meshes up to ~1e5 vertices,
-    // SPEC §5 measurements); supernodal = LLᵀ with dense supernodes; auto picks simplicial
-    // below `supernodal_above` free vertices.
+    // docs/method.md §5 measurements); supernodal = LLᵀ with dense supernodes; auto picks
+    // simplicial below `supernodal_above` free vertices.
     std::string mode = "auto";
     // Free-vertex count from which `auto` switches to supernodal.
     int supernodal_above = 100000;

@@ -1,7 +1,7 @@
 #pragma once
-// `lbs_iterative`: Linear Beltrami Solver by preconditioned conjugate gradients (SPEC §5), Eigen
-// ConjugateGradient on the SPD reduced system. The preconditioner's pattern analysis is done
-// once in prepare(); its numeric part is recomputed when μ changes; each solve is warm-started
+// `lbs_iterative`: Linear Beltrami Solver by preconditioned conjugate gradients (docs/method.md
+// §5), Eigen ConjugateGradient on the SPD reduced system. The preconditioner's pattern analysis is
+// done once in prepare(); its numeric part is recomputed when μ changes; each solve is warm-started
 // from the previous solution of the same system.
 #include <string>
 

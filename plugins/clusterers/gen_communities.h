@@ -12,9 +12,9 @@ class GenCommunitiesClusterer : public Clusterer {
   struct Options {
     /// Kernel and thresholding (thresholding on by default, as in the paper).
     GraphOptions graph;
-    /// Absolute tolerance on max |Δε| of a Jacobi sweep (SPEC §7).
+    /// Absolute tolerance on max |Δε| of a Jacobi sweep (docs/method.md §7).
     double tolerance = 0.005;
-    /// Jacobi sweep cap per root (SPEC §7).
+    /// Jacobi sweep cap per root (docs/method.md §7).
     int max_sweeps = 6000;
 
     template <class V>

@@ -1,6 +1,6 @@
 #pragma once
-// Graph construction options shared by the clusterer plugins (SPEC §7: Gaussian kernel, then
-// optional adaptive thresholding), and the helper that applies them.
+// Graph construction options shared by the clusterer plugins (docs/method.md §7: Gaussian kernel,
+// then optional adaptive thresholding), and the helper that applies them.
 #include <string>
 #include <vector>
 

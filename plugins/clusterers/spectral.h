@@ -1,6 +1,7 @@
 #pragma once
 // Clusterer "spectral": Gaussian kernel (no thresholding by default), then normalised spectral
-// clustering with a fixed k (Ng, Jordan & Weiss 2002) and seeded k-means++ restarts (SPEC §7).
+// clustering with a fixed k (Ng, Jordan & Weiss 2002) and seeded k-means++ restarts (docs/method.md
+// §7).
 #include "fdaqc/interfaces/clusterer.h"
 #include "plugins/clusterers/kernel_options.h"
 

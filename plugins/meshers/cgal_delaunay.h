@@ -1,6 +1,6 @@
 #pragma once
-// `cgal_delaunay`: constrained Delaunay refinement (CGAL Mesh_2, SPEC §4) of the interior of the
-// outline. The outline edges are constraints that are never split (Delaunay_mesher_no_edge_
+// `cgal_delaunay`: constrained Delaunay refinement (CGAL Mesh_2, docs/method.md §4) of the interior
+// of the outline. The outline edges are constraints that are never split (Delaunay_mesher_no_edge_
 // refinement_2), so the mesh boundary is exactly the resampled outline; landmarks are inserted
 // vertices. Optional Lloyd optimisation (CGAL lloyd_optimize_mesh_2) moves only free vertices.
 #include "fdaqc/config/fields.h"
@@ -11,7 +11,7 @@ namespace fdaqc {
 class CgalDelaunay final : public Mesher {
  public:
   struct Options {
-    // Target edge length in input units; 0 = mean boundary edge length (SPEC §4 default).
+    // Target edge length in input units; 0 = mean boundary edge length (docs/method.md §4 default).
     double target_edge_length = 0.0;
     // Target vertex count; > 0 overrides target_edge_length (h from area / count).
     int target_vertices = 0;

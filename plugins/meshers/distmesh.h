@@ -1,6 +1,6 @@
 #pragma once
 // `distmesh`: Persson–Strang DistMesh (SIAM Review 2004) as used by the paper, with the details
-// fixed by SPEC §4: h0 = mean boundary edge length by default; equilateral initial grid,
+// fixed by docs/method.md §4: h0 = mean boundary edge length by default; equilateral initial grid,
 // rejection by density with a seeded RNG (deterministic); retriangulation (CGAL constrained
 // Delaunay, the outline as constraint) when a point moved more than ttol·h0 since the last one;
 // repulsive bar forces with Fscale, time step Δt; projection of escaping points back inside;
@@ -16,7 +16,7 @@ namespace fdaqc {
 class DistMesh final : public Mesher {
  public:
   struct Options {
-    // Target edge length h0 in input units; 0 = mean boundary edge length (SPEC §4).
+    // Target edge length h0 in input units; 0 = mean boundary edge length (docs/method.md §4).
     double target_edge_length = 0.0;
     // Target vertex count; > 0 overrides target_edge_length (h0 from area / count). Note that
     // the boundary keeps its own sample spacing.

@@ -16,7 +16,7 @@ namespace fdaqc::meshing {
 void validate_input(const ClosedCurve& boundary, const Points2& interior) {
   validate_outline(boundary, "mesher boundary", 3);
   if (signed_area(boundary) <= 0.0)
-    throw InputError("mesher boundary: the outline must be counter-clockwise (SPEC §1)");
+    throw InputError("mesher boundary: the outline must be counter-clockwise (docs/method.md §1)");
   const double scale = std::sqrt(std::abs(signed_area(boundary)));
   for (Eigen::Index k = 0; k < interior.rows(); ++k) {
     const Vec2 p = interior.row(k);
@@ -91,7 +91,7 @@ int split_pinned_faces(Points2& vertices, Eigen::Matrix<int, Eigen::Dynamic, 3>&
       for (int k = 0; k < 3; ++k) {
         const int a = f[s][k], b = f[s][(k + 1) % 3];
         const auto it = owner.find({b, a});
-        if (it == owner.end()) continue;  // an outline edge: never split (SPEC §4)
+        if (it == owner.end()) continue;  // an outline edge: never split (docs/method.md §4)
         int opposite = -1;
         for (int j = 0; j < 3; ++j)
           if (f[it->second][j] != a && f[it->second][j] != b) opposite = f[it->second][j];

@@ -7,7 +7,7 @@
 
 namespace fdaqc::meshing {
 
-/// Checks a mesher's input (SPEC §4): a valid CCW outline (≥ 3 distinct points, finite,
+/// Checks a mesher's input (docs/method.md §4): a valid CCW outline (≥ 3 distinct points, finite,
 /// positive signed area, simple) and interior points (#L by 2) strictly inside, distinct and not
 /// on the outline. Throws InputError naming the offending sample or landmark.
 void validate_input(const ClosedCurve& boundary, const Points2& interior_points);
@@ -26,7 +26,7 @@ Eigen::Matrix<int, Eigen::Dynamic, 3> constrained_delaunay(const Points2& points
 /// next to it are split). The edge is the longest one whose other face has a free third vertex,
 /// so the new vertex has a free neighbour; it is placed, between the edge midpoint and its ring
 /// centroid, where the smallest angle of its four faces is largest. Why: the image of a face of
-/// fixed points is set by the Dirichlet data alone (SPEC §5), so when the boundary
+/// fixed points is set by the Dirichlet data alone (docs/method.md §5), so when the boundary
 /// correspondence folds it (an "ear" of consecutive samples at a convex corner mapped onto a
 /// concave or straight stretch of the target) no Beltrami coefficient can unfold it and the
 /// overlap corrector runs to its cap. New vertices are appended (the [outline; landmarks; others]

@@ -1,5 +1,5 @@
 #pragma once
-// The metric plugins of SPEC §7 (one small class each; they share mu_checks.h):
+// The metric plugins of docs/method.md §7 (one small class each; they share mu_checks.h):
 //   d_fda              registration.distance (paper eq. dfda)
 //   d_qc               d_QC = (1/|F|) Σ_T |μ(T)| over the source faces (paper eq. dqc_bee)
 //   teichmuller_sup    ½ log K, K = (1+‖μ‖∞)/(1-‖μ‖∞)

@@ -1,6 +1,6 @@
 #pragma once
 // Checks shared by the metric plugins: every number a metric reads must be finite, and |μ| < 1
-// where a dilatation is formed (SPEC §7; a NaN is never passed on).
+// where a dilatation is formed (docs/method.md §7; a NaN is never passed on).
 #include <string>
 
 #include <Eigen/Core>

@@ -1,4 +1,4 @@
-// ceres_continuous registrar (SPEC §3.5.3).
+// ceres_continuous registrar (docs/method.md §3.5.3).
 #include "plugins/registrars/ceres_continuous.h"
 
 #include <ceres/ceres.h>
@@ -65,7 +65,7 @@ class NegativeInnerProduct final : public ceres::FirstOrderFunction {
     if (!warp(x, total)) return false;
     const double m = refine_shift_ ? x[1] : 0.0;
     // The rotation is not a free parameter: F is maximised over θ in closed form at every
-    // evaluation (θ* = -arg C, SPEC §3.4), so the objective is max_θ F = |C|/N. Rotating
+    // evaluation (θ* = -arg C, docs/method.md §3.4), so the objective is max_θ F = |C|/N. Rotating
     // either input multiplies C by a unit complex number and leaves the objective — and hence
     // the whole L-BFGS path — unchanged up to rounding, which is what makes the refinement
     // rotation invariant (conformance suite). By the envelope theorem the gradient of max_θ F
@@ -195,7 +195,7 @@ RegistrationResult CeresContinuousRegistrar::register_pair(const SrvfCurve& sour
   if (gamma.size() == n + 1) {
     double shift = init.shift + (options_.refine_shift ? x[1] : 0.0);
     shift -= std::floor(shift);
-    // Closed-form rotation refit on the refined warp (free improvement, SPEC §3.4).
+    // Closed-form rotation refit on the refined warp (free improvement, docs/method.md §3.4).
     const Complex corr = eval.correlation(gamma, shift);
     const double theta = best_rotation(corr);
     const double f1 = std::abs(corr) / n;

@@ -1,10 +1,10 @@
 #pragma once
-// ceres_continuous (SPEC §3.5.3): starts from a DP registrar's result and refines the rotation
-// θ, a continuous seed shift m and a smooth warp correction
+// ceres_continuous (docs/method.md §3.5.3): starts from a DP registrar's result and refines the
+// rotation θ, a continuous seed shift m and a smooth warp correction
 //   γ' = γ0'·exp(u) / ∫γ0'·exp(u),   u(t) = Σ_{j=1..K} a_j cos 2πjt + b_j sin 2πjt,
 // by L-BFGS (Ceres GradientProblemSolver) on the EXACT inner product of the one SRVF model
 // (WarpEvaluator; γ piecewise linear on the source grid), i.e. it optimises the quantity it
-// reports (SPEC §3.5 caution). The refinement is accepted only if that inner product
+// reports (docs/method.md §3.5 caution). The refinement is accepted only if that inner product
 // improves, so the result is never worse than the initialiser's. It cannot fix a wrong seed.
 #include <memory>
 #include <string>
@@ -18,9 +18,9 @@ class CeresContinuousRegistrar : public CurveRegistrar {
  public:
   struct Options {
     std::string initializer = "shift_sparse_dp";  // DP registrar giving seed, θ and γ0
-    int max_step = 7;                   // DP step-set size M of the initialiser (SPEC §3.3)
-    int warp_terms = 12;                // K: Fourier terms of the log-slope correction u
-    int max_iterations = 200;           // L-BFGS iteration cap
+    int max_step = 7;          // DP step-set size M of the initialiser (docs/method.md §3.3)
+    int warp_terms = 12;       // K: Fourier terms of the log-slope correction u
+    int max_iterations = 200;  // L-BFGS iteration cap
     double function_tolerance = 1e-12;  // relative change of the objective that stops L-BFGS
     int kicks = 8;
     int restarts = 8;          // L-BFGS restarts from where it stopped, while they still gain
@@ -33,7 +33,8 @@ class CeresContinuousRegistrar : public CurveRegistrar {
       v.field("warp_terms", warp_terms, "Fourier terms K of the warp correction",
               config::Range{0, 200});
       v.field("max_iterations", max_iterations, "L-BFGS iteration cap", config::Range{0, 100000});
-      v.field("kicks", kicks, "L-BFGS runs from perturbations of the stall point", config::Range{0, 1000});
+      v.field("kicks", kicks, "L-BFGS runs from perturbations of the stall point",
+              config::Range{0, 1000});
       v.field("restarts", restarts,
               "L-BFGS restarts (fresh memory) from where the previous run stopped, while a restart "
               "still lowers the objective",

@@ -1,4 +1,4 @@
-// full_dp registrar (SPEC §3.5.1).
+// full_dp registrar (docs/method.md §3.5.1).
 #include "plugins/registrars/full_dp.h"
 
 #include <algorithm>
@@ -32,7 +32,7 @@ RegistrationResult FullDpRegistrar::register_pair(const SrvfCurve& source,
   });
   SeedCandidate best = cands[order[0]];
   // The top-k seeds: rounds continue from their refitted θ until the score stops improving
-  // (coordinate ascent to its fixed point, SPEC §3.4), at most `rounds` more DPs.
+  // (coordinate ascent to its fixed point, docs/method.md §3.4), at most `rounds` more DPs.
   if (options_.rounds > 0) {
     for (int r = 0; r < k; ++r) {
       const SeedCandidate& c0 = cands[order[r]];

@@ -1,7 +1,7 @@
 #pragma once
-// full_dp (SPEC §3.5.1): DPs at every one of the N integer seeds, starting from θ of the rigid
-// table, each followed by the closed-form rotation refit (`seed_rounds` rounds), then the top-k
-// seeds are iterated until the score stops improving. The reference ("gold") registrar the
+// full_dp (docs/method.md §3.5.1): DPs at every one of the N integer seeds, starting from θ of the
+// rigid table, each followed by the closed-form rotation refit (`seed_rounds` rounds), then the
+// top-k seeds are iterated until the score stops improving. The reference ("gold") registrar the
 // others are scored against: the best fixed point of the rotation/warp coordinate ascent
 // over all seeds (up to the top-k cut, see docs/registration.md).
 #include <vector>
@@ -15,7 +15,7 @@ namespace fdaqc {
 class FullDpRegistrar : public CurveRegistrar {
  public:
   struct Options {
-    int max_step = 7;     // DP step-set size M: steps (a,b) coprime, 1 ≤ a,b ≤ M (SPEC §3.3)
+    int max_step = 7;  // DP step-set size M: steps (a,b) coprime, 1 ≤ a,b ≤ M (docs/method.md §3.3)
     int seed_rounds = 3;  // DP + rotation-refit rounds at every seed
     int top_k = 24;       // best seeds after those rounds that are iterated further
     int rounds = 30;      // further rounds on the top-k seeds (they stop once nothing improves)

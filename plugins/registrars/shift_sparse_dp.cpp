@@ -1,4 +1,4 @@
-// shift_sparse_dp registrar (SPEC §3.5.2).
+// shift_sparse_dp registrar (docs/method.md §3.5.2).
 #include "plugins/registrars/shift_sparse_dp.h"
 
 #include <algorithm>
@@ -29,8 +29,8 @@ RegistrationResult ShiftSparseDpRegistrar::register_pair(const SrvfCurve& source
   pool.push_back(solver.solve_seed(s0, rigid.theta[s0], options_.rounds));
   visited[s0] = 1;
 
-  // (b) coarse-to-fine ranking: one DP at N/coarse_factor for every coarse seed (SPEC §3.4:
-  // the rigid score does not predict the elastic optimum, so seeds are ranked by a DP), then
+  // (b) coarse-to-fine ranking: one DP at N/coarse_factor for every coarse seed (docs/method.md
+  // §3.4: the rigid score does not predict the elastic optimum, so seeds are ranked by a DP), then
   // the best coarse seeds, apart by more than one coarse step, get a fine strip DP around
   // their coarse warp.
   const int nc = options_.coarse_factor > 1 ? n / options_.coarse_factor : 0;

@@ -1,5 +1,5 @@
 #pragma once
-// shift_sparse_dp (SPEC §3.5.2): the paper's simplified seed search done right:
+// shift_sparse_dp (docs/method.md §3.5.2): the paper's simplified seed search done right:
 // (a) best rigid seed + DP, (b) full DPs on a sparse subset of seeds, (c) seed hill-climbing
 // (s±1, s±2, ...) around the best candidates with strip DPs; the best of all is returned.
 #include <vector>
@@ -13,7 +13,7 @@ namespace fdaqc {
 class ShiftSparseDpRegistrar : public CurveRegistrar {
  public:
   struct Options {
-    int max_step = 7;           // DP step-set size M (SPEC §3.3)
+    int max_step = 7;           // DP step-set size M (docs/method.md §3.3)
     int rounds = 2;             // DP + rotation-refit rounds for the rigid seed
     int final_rounds = 30;      // full-grid rounds for the winner (stop once nothing improves)
     int coarse_factor = 4;      // stage (b): rank every seed on a grid N/coarse_factor (1: off)

@@ -1,4 +1,4 @@
-// Conformance suite for Beltrami solvers (SPEC §5): every registered solver runs the same
+// Conformance suite for Beltrami solvers (docs/method.md §5): every registered solver runs the same
 // problems and must agree with an independent reference (Eigen LDLᵀ) to solver tolerance.
 #include <catch2/catch.hpp>
 

@@ -1,4 +1,4 @@
-// Conformance suite: every registered clusterer goes through the same checks (SPEC §7,
+// Conformance suite: every registered clusterer goes through the same checks (docs/method.md §7,
 // interfaces/clusterer.h), as OMPL's planner harness. A new clusterer gets them for free.
 #include <catch2/catch.hpp>
 

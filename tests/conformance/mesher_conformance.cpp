@@ -1,6 +1,6 @@
-// Conformance suite for meshers (SPEC §4): every registered mesher runs the same shapes and
-// must keep the fixed points exactly, give CCW non-degenerate faces, the outline as the boundary
-// loop in order, a minimum angle above kMinAngleDeg, and be deterministic.
+// Conformance suite for meshers (docs/method.md §4): every registered mesher runs the same shapes
+// and must keep the fixed points exactly, give CCW non-degenerate faces, the outline as the
+// boundary loop in order, a minimum angle above kMinAngleDeg, and be deterministic.
 #include <catch2/catch.hpp>
 
 #include <cmath>

@@ -1,4 +1,4 @@
-// Conformance suite: every registered metric goes through the same checks (SPEC §7,
+// Conformance suite: every registered metric goes through the same checks (docs/method.md §7,
 // interfaces/metric.h) on a hand-built PairOutcome.
 #include <catch2/catch.hpp>
 

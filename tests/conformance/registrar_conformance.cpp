@@ -1,7 +1,7 @@
-// Conformance suite for every registered CurveRegistrar (SPEC §3.2; OMPL-style: a new plugin
-// in builtin_registries().registrars gets these checks for free). It is built to catch the
-// peer bugs SPEC §3.2 lists: shift not returned, rotation dropped, DP run on the unshifted
-// curve, only a quarter of the shifts searched.
+// Conformance suite for every registered CurveRegistrar (docs/method.md §3.2; OMPL-style: a new
+// plugin in builtin_registries().registrars gets these checks for free). It is built to catch the
+// peer bugs docs/method.md §3.2 lists: shift not returned, rotation dropped, DP run on the
+// unshifted curve, only a quarter of the shifts searched.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -77,8 +77,8 @@ Vec2 point_at(const SrvfCurve& s, double u) {
          f * s.original.points.row((k + 1) % n).transpose();
 }
 
-// Contract of every result (SPEC §3.2), including consistency of the reported inner product
-// with (shift, rotation, γ) in the one SRVF model.
+// Contract of every result (docs/method.md §3.2), including consistency of the reported inner
+// product with (shift, rotation, γ) in the one SRVF model.
 void check_result_contract(const RegistrationResult& r, const SrvfCurve& a, const SrvfCurve& b) {
   const int n = a.size();
   REQUIRE(r.n_samples == n);

@@ -1,5 +1,5 @@
-// FDA-QC morphing (morph/*.h; paper §3.2, SPEC §3.6 and §6): known answers for the boundary
-// path, the frames f_τ and the growth fields Δ_A, Δ_p.
+// FDA-QC morphing (morph/*.h; paper §3.2, docs/method.md §3.6 and §6): known answers for the
+// boundary path, the frames f_τ and the growth fields Δ_A, Δ_p.
 #include <catch2/catch.hpp>
 #include <cmath>
 

@@ -129,7 +129,7 @@ double robust_scale(const Eigen::MatrixXd& d) {
   if (positive.empty())
     throw InputError(
         "robust_scale: the matrix has no positive off-diagonal entry, so the median scale of "
-        "SPEC §7 is undefined (all specimens identical under this metric?)");
+        "docs/method.md §7 is undefined (all specimens identical under this metric?)");
   std::sort(positive.begin(), positive.end());
   const std::size_t m = positive.size();
   return m % 2 ? positive[m / 2] : 0.5 * (positive[m / 2 - 1] + positive[m / 2]);

@@ -1,4 +1,4 @@
-// DP kernel (SPEC §3.3); the math of the taps is in fdaqc/curve/dp.h.
+// DP kernel (docs/method.md §3.3); the math of the taps is in fdaqc/curve/dp.h.
 #include "fdaqc/curve/dp.h"
 
 #include <algorithm>
@@ -79,8 +79,8 @@ struct DpProblem {
   std::uint8_t* arg;
 };
 
-// Row-by-row DP (SPEC §3.3): row i depends only on rows i-M..i-1. For each block of 2·lanes
-// consecutive columns of row i, the steps are taken in order and each is two vector
+// Row-by-row DP (docs/method.md §3.3): row i depends only on rows i-M..i-1. For each block of
+// 2·lanes consecutive columns of row i, the steps are taken in order and each is two vector
 // accumulators over its a+b-1 taps (register blocking: one load per tap and vector); the
 // running maximum and its step index stay in registers (strict >: the first step in order that
 // attains the maximum wins, the documented tie rule). Every cell is computed by the same

@@ -1,4 +1,4 @@
-// DP registrar building blocks (SPEC §3.3–3.5).
+// DP registrar building blocks (docs/method.md §3.3–3.5).
 #include "fdaqc/curve/dp_registration.h"
 
 #include <algorithm>

@@ -1,4 +1,4 @@
-// RegistrationResult methods (SPEC §3.2): the correspondence u(t) = (s + γ(t)) mod 1.
+// RegistrationResult methods (docs/method.md §3.2): the correspondence u(t) = (s + γ(t)) mod 1.
 #include <cmath>
 #include <string>
 

@@ -1,4 +1,4 @@
-// Arc-length resampling of closed polygons (SPEC §1).
+// Arc-length resampling of closed polygons (docs/method.md §1).
 #include "fdaqc/curve/resample.h"
 
 #include <algorithm>

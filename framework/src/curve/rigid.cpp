@@ -1,4 +1,4 @@
-// All-shift rigid table (SPEC §3.4).
+// All-shift rigid table (docs/method.md §3.4).
 #include "fdaqc/curve/rigid.h"
 
 #include <cmath>

@@ -1,4 +1,4 @@
-// The one SRVF discretisation (SPEC §1) and shape preparation for registration.
+// The one SRVF discretisation (docs/method.md §1) and shape preparation for registration.
 #include "fdaqc/curve/srvf.h"
 
 #include <cmath>

@@ -80,7 +80,7 @@ void write_grey_image(const std::filesystem::path& path, const GreyImage& image)
     throw IOError(path.string() + ": cannot write an empty or inconsistent image");
   const cv::Mat m(image.height, image.width, CV_8UC1,
                   const_cast<std::uint8_t*>(image.pixels.data()));
-  // Encode in memory, then write atomically (SPEC §8); the format follows the extension.
+  // Encode in memory, then write atomically (docs/method.md §8); the format follows the extension.
   std::vector<std::uint8_t> bytes;
   bool ok = false;
   try {

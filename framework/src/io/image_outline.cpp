@@ -346,7 +346,7 @@ ImageOutline outline_from_image(const GreyImage& image, const ImageOutlineOption
   if (o.pixel_edge) offset_outward(chain, 0.5);
   rep.boundary_points = static_cast<int>(chain.size());
 
-  // 7. Pixel -> y-up coordinates (SPEC §1), counter-clockwise.
+  // 7. Pixel -> y-up coordinates (docs/method.md §1), counter-clockwise.
   result.frame.width = w;
   result.frame.height = h;
   result.frame.scale = 1.0;

@@ -34,8 +34,8 @@ BoundaryPath::BoundaryPath(const SrvfCurve& source, const Points2& registered_ta
   l1_ = source.length;
   c1_ = source.centroid;
 
-  // The registered target as a polygon through g(t_i), normalised like a pre-shape (SPEC §1:
-  // vertex centroid removed, unit length), so that q_1 integrates back to exactly these points.
+  // The registered target as a polygon through g(t_i), normalised like a pre-shape (docs/method.md
+  // §1: vertex centroid removed, unit length), so that q_1 integrates back to exactly these points.
   ClosedCurve target;
   target.points = registered_target;
   l2_ = perimeter(target);
@@ -61,7 +61,8 @@ BoundaryFrame BoundaryPath::at(double tau) const {
     q = (std::sin((1.0 - tau) * theta_) / s) * q1_ + (std::sin(tau * theta_) / s) * q2_;
   }
   // The chord between two closed curves is not closed (the closure condition is nonlinear):
-  // project (SPEC §3.6). At τ = 0 and 1 the residual is rounding only and no step is taken.
+  // project (docs/method.md §3.6). At τ = 0 and 1 the residual is rounding only and no step is
+  // taken.
   frame.closure_residual = closure_residual(q).norm();
   frame.closure_iterations =
       project_to_closed(q, options_.closure_tolerance, options_.closure_max_iterations);
@@ -70,7 +71,8 @@ BoundaryFrame BoundaryPath::at(double tau) const {
   const double length = perimeter(pre);
   if (!(length > 0.0)) throw SolverError("BoundaryPath::at: the geodesic curve has zero length");
   const Vec2 centre = pre.points.colwise().mean().transpose();
-  // Placement in the plane: length geometric, rotation 0 → -ρ, centroid linear (SPEC §3.6).
+  // Placement in the plane: length geometric, rotation 0 → -ρ, centroid linear (docs/method.md
+  // §3.6).
   const double scale = std::pow(l1_, 1.0 - tau) * std::pow(l2_, tau) / length;
   const Eigen::Matrix2d r = rotation_matrix(-tau * rotation_);
   const Vec2 c = (1.0 - tau) * c1_ + tau * c2_;

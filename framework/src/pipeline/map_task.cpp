@@ -110,7 +110,8 @@ MapTaskSummary map_specimens(const LoadedConfig& loaded, const ResolvedPipeline&
        << num(abs_mu(f)) << "\n";
   write_file_atomic(folder.file("mu.csv"), mu.str());
 
-  // The boundary correspondence t ↦ u(t) (SPEC §3.2) with both points, 0-based sample index.
+  // The boundary correspondence t ↦ u(t) (docs/method.md §3.2) with both points, 0-based sample
+  // index.
   const Points2 matched = boundary_targets(m.registration, sb.curve);
   const Eigen::VectorXd u = m.registration.correspondence_at_samples();
   std::ostringstream corr;

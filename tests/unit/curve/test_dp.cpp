@@ -1,4 +1,5 @@
-// DP kernel (SPEC §3.3): exact segment weights, brute-force optimality, known warp recovery.
+// DP kernel (docs/method.md §3.3): exact segment weights, brute-force optimality, known warp
+// recovery.
 #include <catch2/catch.hpp>
 
 #include <cmath>

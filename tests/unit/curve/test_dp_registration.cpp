@@ -1,4 +1,4 @@
-// DpPairSolver (SPEC §3.4–3.5): the coarse level used for coarse-to-fine seed ranking.
+// DpPairSolver (docs/method.md §3.4–3.5): the coarse level used for coarse-to-fine seed ranking.
 #include <catch2/catch.hpp>
 
 #include <cmath>

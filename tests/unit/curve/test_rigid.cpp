@@ -1,4 +1,4 @@
-// All-shift rigid table (SPEC §3.4) against brute-force rotation fits.
+// All-shift rigid table (docs/method.md §3.4) against brute-force rotation fits.
 #include <catch2/catch.hpp>
 
 #include <cmath>

@@ -1,4 +1,5 @@
-// Curve basics (SPEC §1): resampling, the one SRVF model, closure projection, preparation.
+// Curve basics (docs/method.md §1): resampling, the one SRVF model, closure projection,
+// preparation.
 #include <catch2/catch.hpp>
 
 #include <cmath>

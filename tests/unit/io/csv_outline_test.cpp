@@ -1,5 +1,5 @@
-// Outline and landmark CSV readers (SPEC §2): layouts, known values from shipped data, and the
-// file:line of every bad-input message.
+// Outline and landmark CSV readers (docs/method.md §2): layouts, known values from shipped data,
+// and the file:line of every bad-input message.
 #include <catch2/catch.hpp>
 
 #include "../../test_support.h"

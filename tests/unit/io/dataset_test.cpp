@@ -1,5 +1,5 @@
-// Dataset manifests (SPEC §2): every source kind, orientation and index re-mapping, y-up and
-// scale, the shipped collections, and manifest:line in every error.
+// Dataset manifests (docs/method.md §2): every source kind, orientation and index re-mapping, y-up
+// and scale, the shipped collections, and manifest:line in every error.
 #include <catch2/catch.hpp>
 
 #include <cmath>

@@ -1,5 +1,5 @@
-// IdentiFly landmarks in *.dw.png text chunks (SPEC §2), checked against the landmarks.csv that
-// was copied out of the same chunks.
+// IdentiFly landmarks in *.dw.png text chunks (docs/method.md §2), checked against the
+// landmarks.csv that was copied out of the same chunks.
 #include <catch2/catch.hpp>
 
 #include "../../test_support.h"

@@ -1,5 +1,5 @@
-// Image -> outline (SPEC §2) on synthetic images with known answers (area, centroid, holes,
-// components, polarity, translation invariance) and on the shipped leaves and MPEG-7 shapes.
+// Image -> outline (docs/method.md §2) on synthetic images with known answers (area, centroid,
+// holes, components, polarity, translation invariance) and on the shipped leaves and MPEG-7 shapes.
 #include <catch2/catch.hpp>
 
 #include <cmath>

@@ -1,5 +1,5 @@
-// TPS reader and writer (SPEC §2): the tpsDig grammar and its corners (LM=0, missing -1 -1,
-// empty SCALE=, keywords inside names, case), the shipped ForeWing.TPS, round trips, and the
+// TPS reader and writer (docs/method.md §2): the tpsDig grammar and its corners (LM=0, missing -1
+// -1, empty SCALE=, keywords inside names, case), the shipped ForeWing.TPS, round trips, and the
 // file / record / line in every error.
 #include <catch2/catch.hpp>
 

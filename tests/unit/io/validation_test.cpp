@@ -1,5 +1,5 @@
-// Validation rules of SPEC §2 beyond one outline: landmarks inside and away from the boundary
-// (with the three policies), duplicates, missing landmarks, counts across specimens.
+// Validation rules of docs/method.md §2 beyond one outline: landmarks inside and away from the
+// boundary (with the three policies), duplicates, missing landmarks, counts across specimens.
 #include <catch2/catch.hpp>
 
 #include <cmath>

@@ -1,4 +1,4 @@
-// Mesh geometry and the OpenMesh adapter (SPEC §4, §8).
+// Mesh geometry and the OpenMesh adapter (docs/method.md §4, §8).
 #include <catch2/catch.hpp>
 
 #include <fstream>

@@ -1,6 +1,6 @@
 // Faces whose three vertices are all fixed (outline samples, landmarks) are split by the meshers
 // (plugins/meshers/mesher_common.h, docs/qc.md): the image of such a face is set by the Dirichlet
-// data alone, so a fold there cannot be corrected by any Beltrami coefficient (SPEC §5).
+// data alone, so a fold there cannot be corrected by any Beltrami coefficient (docs/method.md §5).
 #include <catch2/catch.hpp>
 
 #include <algorithm>

@@ -1,4 +1,4 @@
-// Beltrami coefficient and LBS assembly (SPEC §5): properties with known answers.
+// Beltrami coefficient and LBS assembly (docs/method.md §5): properties with known answers.
 #include <catch2/catch.hpp>
 
 #include <functional>

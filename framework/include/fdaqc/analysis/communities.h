@@ -1,6 +1,6 @@
 #pragma once
 // Community detection by generalized Erdős numbers (GEN): Morrison & Mahadevan (2012),
-// "Discovering communities through friendship", PLoS ONE 7(7):e38704; SPEC §7.
+// "Discovering communities through friendship", PLoS ONE 7(7):e38704; docs/method.md §7.
 #include <string>
 #include <vector>
 

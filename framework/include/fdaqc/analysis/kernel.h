@@ -1,6 +1,6 @@
 #pragma once
-// Similarity graph of a dissimilarity matrix (SPEC §7, paper §3.3.2): Gaussian kernel with
-// median bandwidth, then the adaptive iterative thresholding of Choi et al. 2018.
+// Similarity graph of a dissimilarity matrix (docs/method.md §7, paper §3.3.2): Gaussian kernel
+// with median bandwidth, then the adaptive iterative thresholding of Choi et al. 2018.
 #include <Eigen/Core>
 
 #include "fdaqc/interfaces/clusterer.h"

@@ -1,8 +1,8 @@
 #pragma once
-// Labelled square matrices of a collection and the matrix steps of SPEC §7 / paper §3.3.2:
-// symmetrise (average of the two directions), robust normalisation (median of the positive
+// Labelled square matrices of a collection and the matrix steps of docs/method.md §7 / paper
+// §3.3.2: symmetrise (average of the two directions), robust normalisation (median of the positive
 // off-diagonal entries), the fused D(β) = β D̃_FDA + (1-β) D̃_QC, and CSV files whose row and
-// column names are the specimen ids (SPEC §8).
+// column names are the specimen ids (docs/method.md §8).
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -28,8 +28,8 @@ void require_finite(const Eigen::MatrixXd& m, const std::string& what);
 /// naming `what`, the rule and the first offending entry (i,j).
 void require_dissimilarity(const Eigen::MatrixXd& d, const std::string& what);
 
-/// (M + Mᵀ)/2 of a square directed matrix (#n by n), diagonal set to 0 (SPEC §7: "symmetrise
-/// by averaging the two directions"; the diagonal of a pairwise run is never computed).
+/// (M + Mᵀ)/2 of a square directed matrix (#n by n), diagonal set to 0 (docs/method.md §7:
+/// "symmetrise by averaging the two directions"; the diagonal of a pairwise run is never computed).
 /// Throws InputError if not square or if an off-diagonal entry is non-finite (names i,j).
 Eigen::MatrixXd symmetrise(const Eigen::MatrixXd& directed);
 
@@ -38,7 +38,7 @@ Eigen::MatrixXd symmetrise(const Eigen::MatrixXd& directed);
 /// entry, or has no positive off-diagonal entry (then no scale exists).
 double robust_scale(const Eigen::MatrixXd& d);
 
-/// d / robust_scale(d) (SPEC §7). Same preconditions and errors as robust_scale().
+/// d / robust_scale(d) (docs/method.md §7). Same preconditions and errors as robust_scale().
 Eigen::MatrixXd robust_normalise(const Eigen::MatrixXd& d);
 
 /// D(β) = β·fda + (1-β)·qc (paper eq. beta_distance). Both #n by n and finite, β ∈ [0,1];

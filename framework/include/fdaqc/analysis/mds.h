@@ -1,5 +1,5 @@
 #pragma once
-// Classical (Torgerson) multidimensional scaling for the 2-D embedding plot (SPEC §7).
+// Classical (Torgerson) multidimensional scaling for the 2-D embedding plot (docs/method.md §7).
 #include <Eigen/Core>
 
 namespace fdaqc::analysis {

@@ -1,6 +1,6 @@
 #pragma once
-// Permutation test of group differences on a dissimilarity matrix (SPEC §7 "beyond the paper"):
-// PERMANOVA, Anderson (2001), Austral Ecology 26:32–46.
+// Permutation test of group differences on a dissimilarity matrix (docs/method.md §7 "beyond the
+// paper"): PERMANOVA, Anderson (2001), Austral Ecology 26:32–46.
 #include <cstdint>
 #include <vector>
 

@@ -1,5 +1,5 @@
 #pragma once
-// External agreement scores of a clustering with known labels (SPEC §7) and leave-one-out
+// External agreement scores of a clustering with known labels (docs/method.md §7) and leave-one-out
 // nearest-neighbour accuracy. Labels are 0-based ints (any non-negative values are accepted).
 #include <string>
 #include <vector>

@@ -1,6 +1,6 @@
 #pragma once
 // Normalised spectral clustering with a fixed number of clusters: Ng, Jordan & Weiss (2002),
-// "On spectral clustering: analysis and an algorithm", NIPS 14; SPEC §7.
+// "On spectral clustering: analysis and an algorithm", NIPS 14; docs/method.md §7.
 #include <cstdint>
 #include <vector>
 

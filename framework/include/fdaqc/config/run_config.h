@@ -105,8 +105,8 @@ struct MapTaskOptions {
   }
 };
 
-/// Options of the `morph` task (paper §3.2, SPEC §6; docs/morphing.md): one pair, or a series
-/// morphed pair by pair (series[0] → series[1] → ...), specimens named by their manifest id.
+/// Options of the `morph` task (paper §3.2, docs/method.md §6; docs/morphing.md): one pair, or a
+/// series morphed pair by pair (series[0] → series[1] → ...), specimens named by their manifest id.
 struct MorphTaskOptions {
   std::string source;               ///< id of the source specimen (with `target`)
   std::string target;               ///< id of the target specimen

@@ -1,6 +1,6 @@
 #pragma once
-// Atomic file writes (SPEC §8): content goes to "<path>.tmp-<pid>" and is renamed over <path>
-// only when complete, so a killed run never leaves a truncated file that looks whole.
+// Atomic file writes (docs/method.md §8): content goes to "<path>.tmp-<pid>" and is renamed over
+// <path> only when complete, so a killed run never leaves a truncated file that looks whole.
 #include <filesystem>
 #include <fstream>
 #include <string>

@@ -1,6 +1,7 @@
 #pragma once
 // A closed planar curve: N distinct points, no repeated end point, counter-clockwise after
-// orient_counter_clockwise() (SPEC §1). Sample i sits at parameter t_i = i/N on the circle [0,1).
+// orient_counter_clockwise() (docs/method.md §1). Sample i sits at parameter t_i = i/N on the
+// circle [0,1).
 #include <string>
 
 #include "fdaqc/core/types.h"
@@ -42,8 +43,8 @@ bool is_self_intersecting(const ClosedCurve& curve);
 /// where it is meshed (prepare_shape).
 inline constexpr double kMinRoundness = 1e-4;
 
-/// Checks the rules of SPEC §2 that concern one outline: at least `min_points` distinct points,
-/// finite coordinates, non-zero area, not a sliver (roundness ≥ kMinRoundness), no
+/// Checks the rules of docs/method.md §2 that concern one outline: at least `min_points` distinct
+/// points, finite coordinates, non-zero area, not a sliver (roundness ≥ kMinRoundness), no
 /// self-intersection. Every test is invariant to translation and scale. Throws InputError
 /// naming `what` (a file, specimen id, ...) and what is wrong.
 void validate_outline(const ClosedCurve& curve, const std::string& what, int min_points = 16);

@@ -20,8 +20,9 @@ class ConfigError : public Error {
   using Error::Error;
 };
 
-/// Input data that violates a rule of SPEC §2 (too few points, zero area, self-intersection,
-/// landmark outside the shape, ...), or a function called against its stated preconditions.
+/// Input data that violates a rule of docs/method.md §2 (too few points, zero area,
+/// self-intersection, landmark outside the shape, ...), or a function called against its stated
+/// preconditions.
 class InputError : public Error {
  public:
   using Error::Error;

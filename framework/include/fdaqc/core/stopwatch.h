@@ -1,5 +1,6 @@
 #pragma once
-// Wall-clock timing of pipeline stages, reported in run summaries (SPEC §8: time_ms per stage).
+// Wall-clock timing of pipeline stages, reported in run summaries (docs/method.md §8: time_ms per
+// stage).
 #include <chrono>
 
 namespace fdaqc {

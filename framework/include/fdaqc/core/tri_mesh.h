@@ -11,16 +11,16 @@
 namespace fdaqc {
 
 struct TriMesh {
-  Points2 vertices;               ///< #V by 2
+  Points2 vertices;                             ///< #V by 2
   Eigen::Matrix<int, Eigen::Dynamic, 3> faces;  ///< #F by 3, counter-clockwise
-  std::vector<int> boundary_loop; ///< boundary vertices in order, CCW; = the resampled outline
+  std::vector<int> boundary_loop;      ///< boundary vertices in order, CCW; = the resampled outline
   std::vector<int> landmark_vertices;  ///< vertex index of each interior landmark, in order
 
   Eigen::Index n_vertices() const { return vertices.rows(); }
   Eigen::Index n_faces() const { return faces.rows(); }
 };
 
-/// Quality report of a mesh (SPEC §4).
+/// Quality report of a mesh (docs/method.md §4).
 struct MeshQuality {
   int n_vertices = 0;
   int n_faces = 0;

@@ -1,5 +1,5 @@
 #pragma once
-// Basic numeric types. Coordinates are double, right-handed, x right, y up (SPEC §1).
+// Basic numeric types. Coordinates are double, right-handed, x right, y up (docs/method.md §1).
 #include <Eigen/Core>
 #include <complex>
 

@@ -1,10 +1,10 @@
 #pragma once
-// The DP kernel shared by the DP registrars (SPEC §3.3).
+// The DP kernel shared by the DP registrars (docs/method.md §3.3).
 //
 // Grid (N+1)×(N+1) over (source index i, target index j) after the seed shift; a path runs from
 // (0,0) to (N,N) by steps (a,b), gcd(a,b) = 1, 1 ≤ a,b ≤ M. A step is one linear piece of γ with
-// slope b/a. Its weight is the exact integral of the piecewise-constant product (SPEC §1) along
-// the segment ("DP2" of fdasrsf's dp_grid) in the maximise-inner-product form:
+// slope b/a. Its weight is the exact integral of the piecewise-constant product (docs/method.md §1)
+// along the segment ("DP2" of fdasrsf's dp_grid) in the maximise-inner-product form:
 //
 //   W(i,j,a,b) = (1/N) Σ_p w_p G[i+dk_p][j+dl_p],   G_kl = <z1_k, R_θ z2_l>,
 //

@@ -1,6 +1,6 @@
 #pragma once
-// Building blocks of the DP registrars (SPEC §3.3–3.5): one object per register_pair() call
-// holding the Gram buffer, DP workspace, rigid table and exact evaluator for one pair. Not
+// Building blocks of the DP registrars (docs/method.md §3.3–3.5): one object per register_pair()
+// call holding the Gram buffer, DP workspace, rigid table and exact evaluator for one pair. Not
 // shared between threads (registrars create one per call, so register_pair stays const and
 // thread-safe).
 #include <limits>
@@ -48,16 +48,16 @@ class DpPairSolver {
   int dp_calls() const { return dp_calls_; }
 
   /// Up to `rounds` ≥ 1 DPs at integer seed `seed` starting from rotation `theta`: each DP is
-  /// followed by the closed-form rotation refit θ = -arg C(path) (SPEC §3.4), and the next
-  /// round reruns the DP at a new θ (the refitted θ, or a secant step towards the fixed point
+  /// followed by the closed-form rotation refit θ = -arg C(path) (docs/method.md §3.4), and the
+  /// next round reruns the DP at a new θ (the refitted θ, or a secant step towards the fixed point
   /// of the refit, see dp_registration.cpp) while θ moves and the exact score improves by
   /// more than kRoundTolerance. Returns the best (exactly scored) candidate. With `band`, the first
   /// DP is the strip variant; if no path fits the strip it falls back to the full grid.
   SeedCandidate solve_seed(int seed, double theta, int rounds, const DpBand* band = nullptr);
 
-  /// Coarse level for coarse-to-fine seed ranking (SPEC §3.5.2): the source SRVF projected in
-  /// L2 onto `coarse_n` cells (block averages of the fine cells). Throws InputError unless
-  /// 2 ≤ coarse_n ≤ N.
+  /// Coarse level for coarse-to-fine seed ranking (docs/method.md §3.5.2): the source SRVF
+  /// projected in L2 onto `coarse_n` cells (block averages of the fine cells). Throws InputError
+  /// unless 2 ≤ coarse_n ≤ N.
   void set_coarse(int coarse_n);
   int coarse_size() const { return nc_; }
 

@@ -1,7 +1,7 @@
 #pragma once
-// Thin FFTW3 wrapper for the complex 1-D transforms the registrars need (SPEC §3.4). Plans are
-// created once per size under a mutex (FFTW's planner is not thread-safe) and executed with the
-// thread-safe new-array interface, so these functions may be called from any thread.
+// Thin FFTW3 wrapper for the complex 1-D transforms the registrars need (docs/method.md §3.4).
+// Plans are created once per size under a mutex (FFTW's planner is not thread-safe) and executed
+// with the thread-safe new-array interface, so these functions may be called from any thread.
 #include <vector>
 
 #include "fdaqc/core/types.h"

@@ -1,6 +1,6 @@
 #pragma once
-// What a boundary registrar returns (SPEC §3.2): seed shift, rotation, warp γ and the elastic
-// distance, with the correspondence u(t) it defines. A curve-module type (the DP building
+// What a boundary registrar returns (docs/method.md §3.2): seed shift, rotation, warp γ and the
+// elastic distance, with the correspondence u(t) it defines. A curve-module type (the DP building
 // blocks of curve/dp_registration.h produce it) that the registrar interface
 // (interfaces/curve_registrar.h) hands out.
 #include <string>
@@ -11,8 +11,8 @@
 
 namespace fdaqc {
 
-/// Everything a registrar returns (SPEC §3.2). Source parameter t ∈ [0,1) on the source grid
-/// t_i = i/N; the target point that corresponds to it is at u(t) = (shift + γ(t)) mod 1.
+/// Everything a registrar returns (docs/method.md §3.2). Source parameter t ∈ [0,1) on the source
+/// grid t_i = i/N; the target point that corresponds to it is at u(t) = (shift + γ(t)) mod 1.
 struct RegistrationResult {
   int n_samples = 0;
   int shift_samples = 0;  ///< seed shift in samples of the target grid

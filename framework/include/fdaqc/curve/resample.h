@@ -1,5 +1,5 @@
 #pragma once
-// Arc-length resampling of closed polygons (SPEC §1).
+// Arc-length resampling of closed polygons (docs/method.md §1).
 #include "fdaqc/core/closed_curve.h"
 
 namespace fdaqc {

@@ -1,5 +1,5 @@
 #pragma once
-// All-shift rigid table (SPEC §3.4): for every integer seed s,
+// All-shift rigid table (docs/method.md §3.4): for every integer seed s,
 //   c(s) = Σ_k z2[(k+s) mod N] · conj(z1[k]),   max_θ <q1, R_θ q2^(s)> = |c(s)|/N at θ_s = -arg
 //   c(s),
 // with R_θ z = e^{iθ} z applied to the target. One circular cross-correlation by FFT using the

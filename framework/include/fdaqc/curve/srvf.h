@@ -1,6 +1,6 @@
 #pragma once
-// The one SRVF discretisation of fdaqc (SPEC §1): a closed N-gon has a piecewise-constant SRVF
-// on the cells [i/N, (i+1)/N): z_i = N·Δp_i / sqrt(|N·Δp_i|), Δp_i = p_{i+1} - p_i (mod N).
+// The one SRVF discretisation of fdaqc (docs/method.md §1): a closed N-gon has a piecewise-constant
+// SRVF on the cells [i/N, (i+1)/N): z_i = N·Δp_i / sqrt(|N·Δp_i|), Δp_i = p_{i+1} - p_i (mod N).
 // <q1,q2> = (1/N) Σ z1_i·z2_i; ||q||² = length; reconstruction p_{i+1} = p_i + z_i|z_i|/N.
 #include <vector>
 
@@ -18,9 +18,9 @@ double inner_product(const Points2& q1, const Points2& q2);
 /// (1/N) Σ z_i|z_i|: zero exactly for closed polygons.
 Vec2 closure_residual(const Points2& q);
 
-/// Projects a piecewise-constant SRVF onto closed curves (Newton on the closure condition; SPEC
-/// §3.6, fdasrsf's project_curve step 0.35-like damping). Returns the number of iterations;
-/// throws SolverError if not closed to `tolerance` within `max_iterations`.
+/// Projects a piecewise-constant SRVF onto closed curves (Newton on the closure condition;
+/// docs/method.md §3.6, fdasrsf's project_curve step 0.35-like damping). Returns the number of
+/// iterations; throws SolverError if not closed to `tolerance` within `max_iterations`.
 int project_to_closed(Points2& q, double tolerance = 1e-12, int max_iterations = 300);
 
 /// A shape prepared for registration: resampled, translated to centroid 0, scaled to unit

@@ -1,5 +1,5 @@
 #pragma once
-// Exact evaluation of the registration objective in the one SRVF model (SPEC §1, §3.1):
+// Exact evaluation of the registration objective in the one SRVF model (docs/method.md §1, §3.1):
 //
 //   F(θ, m, γ) = <q1, R_θ (q2∘(m+γ)) sqrt(γ')>
 //              = (1/N) Σ_k Re(e^{iθ} conj(z1_k) (U(x_{k+1}) - U(x_k))) / sqrt(x_{k+1} - x_k),

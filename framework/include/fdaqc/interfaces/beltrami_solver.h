@@ -1,5 +1,5 @@
 #pragma once
-// Interface of the Linear Beltrami Solvers (SPEC §5). Plugins: lbs_cholmod, lbs_iterative
+// Interface of the Linear Beltrami Solvers (docs/method.md §5). Plugins: lbs_cholmod, lbs_iterative
 // (plugins/beltrami/). Precompute/solve split (libigl style): prepare() once per mesh and
 // constraint set, then solve() for each μ and each set of Dirichlet values.
 #include <memory>

@@ -1,5 +1,6 @@
 #pragma once
-// Interface of the clusterers (SPEC §7). Plugins: gen_communities, spectral (plugins/clusterers/).
+// Interface of the clusterers (docs/method.md §7). Plugins: gen_communities, spectral
+// (plugins/clusterers/).
 #include <string>
 #include <vector>
 

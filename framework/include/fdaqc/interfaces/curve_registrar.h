@@ -1,6 +1,6 @@
 #pragma once
-// Interface of the elastic boundary registrars (SPEC §3). Plugins: full_dp, shift_sparse_dp,
-// ceres_continuous (plugins/registrars/).
+// Interface of the elastic boundary registrars (docs/method.md §3). Plugins: full_dp,
+// shift_sparse_dp, ceres_continuous (plugins/registrars/).
 #include "fdaqc/curve/registration_result.h"
 #include "fdaqc/curve/srvf.h"
 

@@ -1,5 +1,6 @@
 #pragma once
-// Interface of the meshers (SPEC §4). Plugins: distmesh, cgal_delaunay (plugins/meshers/).
+// Interface of the meshers (docs/method.md §4). Plugins: distmesh, cgal_delaunay
+// (plugins/meshers/).
 #include "fdaqc/core/closed_curve.h"
 #include "fdaqc/core/tri_mesh.h"
 

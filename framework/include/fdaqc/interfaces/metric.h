@@ -1,6 +1,7 @@
 #pragma once
-// Interface of the pairwise dissimilarity metrics (SPEC §7). Each metric adds one matrix to a
-// pairwise run. Plugins: d_fda, d_qc, teichmuller_sup, teichmuller_mean, landmark_residual, ...
+// Interface of the pairwise dissimilarity metrics (docs/method.md §7). Each metric adds one matrix
+// to a pairwise run. Plugins: d_fda, d_qc, teichmuller_sup, teichmuller_mean, landmark_residual,
+// ...
 #include <string>
 
 #include "fdaqc/core/map_result.h"

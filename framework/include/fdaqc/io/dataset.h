@@ -1,5 +1,5 @@
 #pragma once
-// Dataset manifests (SPEC §2, §7): a CSV with a header naming the columns
+// Dataset manifests (docs/method.md §2, §7): a CSV with a header naming the columns
 //
 //   id,outline,landmarks,label,scale,outline_landmarks
 //
@@ -24,7 +24,7 @@
 //
 // Every specimen comes back with a counter-clockwise outline (reversed by signed area when
 // needed, outline landmark indices re-mapped, outline_reversed set), y-up coordinates, the
-// validation of SPEC §2 passed, and, for images, an ImageFrame to draw results back.
+// validation of docs/method.md §2 passed, and, for images, an ImageFrame to draw results back.
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -51,7 +51,7 @@ struct DatasetOptions {
   LandmarkCsvOptions landmark_csv;
   // Landmark validation (inside, near boundary, duplicates, missing).
   LandmarkCheckOptions landmarks;
-  // Minimum number of distinct outline points (SPEC §2: 16).
+  // Minimum number of distinct outline points (docs/method.md §2: 16).
   int min_outline_points = 16;
   // "apply": the resolution stored in an IdentiFly chunk (pixels per metre) sets the scale, so
   // coordinates are in millimetres; "ignore": stay in pixels. A manifest `scale` wins.

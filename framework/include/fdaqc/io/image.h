@@ -1,6 +1,7 @@
 #pragma once
 // Grey images as plain buffers (no OpenCV type in public headers) and the pixel <-> specimen
-// coordinate transform of SPEC §1: x = x_pixel · scale, y = ((height - 1) - y_pixel) · scale.
+// coordinate transform of docs/method.md §1: x = x_pixel · scale, y = ((height - 1) - y_pixel) ·
+// scale.
 #include <cstdint>
 #include <filesystem>
 #include <vector>

@@ -1,6 +1,6 @@
 #pragma once
-// Binary or grey image -> outline (SPEC §2): threshold, close small gaps, fill holes, keep the
-// largest connected component, trace its outer boundary (OpenCV findContours), smooth it
+// Binary or grey image -> outline (docs/method.md §2): threshold, close small gaps, fill holes,
+// keep the largest connected component, trace its outer boundary (OpenCV findContours), smooth it
 // lightly for sub-pixel coordinates, convert to y-up specimen coordinates. Every step is
 // translation-equivariant (the mask is padded before morphology, the component is chosen by
 // area), so the outline does not depend on where the object sits in the image.
@@ -93,7 +93,7 @@ struct ImageOutlineOptions {
 /// contour sigma 2), as documented in docs/data.md.
 ImageOutlineOptions bee_wing_outline_options();
 
-/// What the extraction did, for the run log (SPEC §2).
+/// What the extraction did, for the run log (docs/method.md §2).
 struct ImageOutlineReport {
   int width = 0, height = 0;
   double threshold = 0.0;         ///< grey level used (after any min_contrast cap)

@@ -1,5 +1,5 @@
 #pragma once
-// Landmark files in delimited text (SPEC §2): the wide format `id,x1,y1,x2,y2,...` (one
+// Landmark files in delimited text (docs/method.md §2): the wide format `id,x1,y1,x2,y2,...` (one
 // specimen per row) and the long format `id,k,x,y` (one landmark per row), plus landmarks given
 // as indices into an outline (`id,landmark_idx,point_idx`, as Momocs stores them).
 #include <filesystem>

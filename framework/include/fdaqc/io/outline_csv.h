@@ -1,7 +1,7 @@
 #pragma once
-// Outline files in delimited text (SPEC §2): `x,y` per line for one shape, or the long format
-// `id,x,y` for many shapes. An optional header names the columns; then the x and y columns are
-// found by name and other columns (e.g. Momocs' `point_idx`) are ignored.
+// Outline files in delimited text (docs/method.md §2): `x,y` per line for one shape, or the long
+// format `id,x,y` for many shapes. An optional header names the columns; then the x and y columns
+// are found by name and other columns (e.g. Momocs' `point_idx`) are ignored.
 #include <filesystem>
 #include <string>
 #include <vector>

@@ -1,5 +1,6 @@
 #pragma once
-// TPS files (tpsDig grammar; what geomorph, Morpho and IdentiFly read and write), SPEC §2.
+// TPS files (tpsDig grammar; what geomorph, Morpho and IdentiFly read and write), docs/method.md
+// §2.
 //
 // A record starts at `LM=n` (or `LM3=n`) and holds n coordinate lines, then optionally
 // `CURVES=c` followed by c blocks `POINTS=m` + m lines, `OUTLINES=o` followed by o such blocks,

@@ -1,5 +1,5 @@
 #pragma once
-// Input validation rules of SPEC §2 that go beyond one outline (validate_outline() in
+// Input validation rules of docs/method.md §2 that go beyond one outline (validate_outline() in
 // core/closed_curve.h covers too few points, non-finite, zero area and self-intersection):
 // landmarks inside the shape and away from its boundary, duplicate and missing landmarks, and
 // landmark counts across specimens. Every failure is an InputError naming the specimen (or
@@ -21,7 +21,7 @@ std::vector<int> normalize_outline(ClosedCurve& curve);
 
 struct LandmarkCheckOptions {
   // A landmark closer than this to the outline (in specimen units) counts as "near the
-  // boundary" (SPEC: half a mesh edge; the pipeline sets it once the mesh size is known).
+  // boundary" (docs/method.md: half a mesh edge; the pipeline sets it once the mesh size is known).
   double min_boundary_distance = 0.0;
   // What to do with a landmark near the boundary, or outside by at most max_outside_distance:
   // "error", "boundary" (snap it onto the outline: it becomes a boundary landmark), or

@@ -1,7 +1,7 @@
 #pragma once
 // Geometry of planar P1 triangle meshes: face areas, P1 gradient operators, boundary loops and
-// quality (SPEC §4, §5). Plain arrays in, plain arrays out (libigl style); every routine is
-// O(#F) or O(#V) and allocates only its outputs.
+// quality (docs/method.md §4, §5). Plain arrays in, plain arrays out (libigl style); every routine
+// is O(#F) or O(#V) and allocates only its outputs.
 #include <vector>
 
 #include <Eigen/Core>
@@ -34,8 +34,8 @@ FaceGradients p1_gradients(const Points2& vertices,
 std::vector<std::vector<int>> boundary_loops(int n_vertices,
                                              const Eigen::Matrix<int, Eigen::Dynamic, 3>& faces);
 
-/// Quality of a mesh (SPEC §4): counts, minimum interior angle (degrees), worst aspect ratio
-/// (longest edge / (2·sqrt(3)·inradius), 1 for equilateral) and minimum signed face area.
+/// Quality of a mesh (docs/method.md §4): counts, minimum interior angle (degrees), worst aspect
+/// ratio (longest edge / (2·sqrt(3)·inradius), 1 for equilateral) and minimum signed face area.
 /// `iterations` is left 0.
 MeshQuality mesh_quality(const TriMesh& mesh);
 
@@ -50,7 +50,8 @@ double polygon_signed_distance(const Points2& polygon, const Vec2& p);
 Vec2 polygon_closest_point(const Points2& polygon, const Vec2& p);
 
 /// True if the closed polygon (#N by 2) is simple (no two non-adjacent edges touch) and has
-/// positive signed area. Used to check that a boundary image keeps its cyclic order (SPEC §5).
+/// positive signed area. Used to check that a boundary image keeps its cyclic order (docs/method.md
+/// §5).
 bool is_simple_ccw_polygon(const Points2& polygon);
 
 }  // namespace fdaqc

@@ -1,7 +1,7 @@
 #pragma once
 // OpenMesh adapter: the only fdaqc header that includes OpenMesh. Topology checks through
 // OpenMesh's half-edge structure and mesh files (OBJ, OFF, PLY with per-face scalar fields such
-// as |μ|), written atomically (temporary file, then rename; SPEC §8).
+// as |μ|), written atomically (temporary file, then rename; docs/method.md §8).
 #include <filesystem>
 #include <string>
 #include <utility>

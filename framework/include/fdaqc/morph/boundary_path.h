@@ -1,6 +1,6 @@
 #pragma once
-// The boundary of the FDA-QC morph (paper §3.2.1 eq. fdamorphing, SPEC §3.6): the SRVF geodesic
-// between the source outline and the registered target outline,
+// The boundary of the FDA-QC morph (paper §3.2.1 eq. fdamorphing, docs/method.md §3.6): the SRVF
+// geodesic between the source outline and the registered target outline,
 //
 //   q_τ = [sin((1-τ)θ) q1 + sin(τθ) q2*] / sin θ,   θ = arccos <q1, q2*>   (linear if θ ≈ 0),
 //
@@ -31,7 +31,7 @@ struct BoundaryPathOptions {
 /// One point of the path.
 struct BoundaryFrame {
   double tau = 0.0;
-  Points2 points;                 ///< #N by 2, in the input's own units (SPEC §1)
+  Points2 points;                 ///< #N by 2, in the input's own units (docs/method.md §1)
   int closure_iterations = 0;     ///< Newton iterations the closure projection took
   double closure_residual = 0.0;  ///< before projection, pre-shape units (0 at τ = 0, 1)
 };

@@ -1,6 +1,6 @@
 #pragma once
-// FDA-QC shape morphing (paper §3.2, SPEC §6). Given the FDA-QC map f: M → N with Beltrami
-// coefficient μ, the intermediate map f_τ solves the LBS
+// FDA-QC shape morphing (paper §3.2, docs/method.md §6). Given the FDA-QC map f: M → N with
+// Beltrami coefficient μ, the intermediate map f_τ solves the LBS
 //
 //   ∇·(A_{τμ} ∇u_τ) = 0,  ∇·(A_{τμ} ∇v_τ) = 0,   f_τ|∂M = γ_τ   (paper eq. lbs_tau),
 //
@@ -32,7 +32,7 @@ struct MorphOptions {
   int steps = 5;
   /// μ of a map with flipped faces (|μ| ≥ 1 or non-finite) cannot be scaled to τ = 1; such
   /// faces are truncated to `truncate_to`·μ/|μ| (0 if non-finite), as the overlap corrector
-  /// truncates (SPEC §5), and the morph reports status fallback: f_1 then differs from f.
+  /// truncates (docs/method.md §5), and the morph reports status fallback: f_1 then differs from f.
   double truncate_to = 0.9;
   /// An intermediate frame f_τ (0 < τ < 1) solved with τμ can still fold a few faces where γ_τ
   /// turns sharply (a sinus apex growing in). Such frames get up to this many sweeps of

@@ -1,5 +1,5 @@
 #pragma once
-// The `analyze` task (paper §3.3, SPEC §7): all ordered pairs → D_FDA, D_QC (+ metric
+// The `analyze` task (paper §3.3, docs/method.md §7): all ordered pairs → D_FDA, D_QC (+ metric
 // matrices) → symmetrise → robust-normalise → β sweep with the configured clusterer → β*,
 // clusters, scores, PERMANOVA, MDS, figures. With a shard, only the shard's pairs are computed
 // and `fdaqc merge` finishes the analysis.

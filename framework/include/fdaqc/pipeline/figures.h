@@ -1,5 +1,6 @@
 #pragma once
-// The figures the pipelines write (SPEC §8), drawn with fdaqc/viz. Each writes PNG and SVG
+// The figures the pipelines write (docs/method.md §8), drawn with fdaqc/viz. Each writes PNG and
+// SVG
 // (`stem`.png, `stem`.svg) atomically and throws IOError naming the file on failure.
 #include <filesystem>
 #include <string>

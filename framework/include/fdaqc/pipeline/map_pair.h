@@ -1,7 +1,7 @@
 #pragma once
-// The FDA-QC map of one ordered pair (paper §3.1, SPEC §5): boundary registration → boundary
-// condition from the correspondence u(t) → LBS with μ = 0 and the hard constraints → overlap
-// correction. Per-shape work (resampling, SRVF, FFT, mesh) is done once in prepare_shape().
+// The FDA-QC map of one ordered pair (paper §3.1, docs/method.md §5): boundary registration →
+// boundary condition from the correspondence u(t) → LBS with μ = 0 and the hard constraints →
+// overlap correction. Per-shape work (resampling, SRVF, FFT, mesh) is done once in prepare_shape().
 #include <string>
 
 #include "fdaqc/core/map_result.h"

@@ -1,6 +1,6 @@
 #pragma once
-// The FDA-QC morph of one ordered pair (paper §3.2, SPEC §6): the FDA-QC map source → target
-// (pipeline/map_pair.h), the SRVF geodesic boundary path between the source outline and the
+// The FDA-QC morph of one ordered pair (paper §3.2, docs/method.md §6): the FDA-QC map source →
+// target (pipeline/map_pair.h), the SRVF geodesic boundary path between the source outline and the
 // registered target points g(t_i), and the frames f_τ with their growth fields.
 #include "fdaqc/morph/morph.h"
 #include "fdaqc/pipeline/map_pair.h"

@@ -1,5 +1,5 @@
 #pragma once
-// Writing a morph into a run folder (SPEC §8), its figures, and the `morph` task of run
+// Writing a morph into a run folder (docs/method.md §8), its figures, and the `morph` task of run
 // configs. Shared by `fdaqc morph SOURCE TARGET` and `fdaqc run CONFIG` (task: morph).
 //
 // Files of one morph, under `prefix` in the run folder (docs/morphing.md):

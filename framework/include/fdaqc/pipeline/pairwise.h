@@ -1,8 +1,8 @@
 #pragma once
-// The pairwise engine (SPEC §7, §9): every ordered pair i ≠ j of a collection is registered and
-// mapped. Threads work over source shapes, so each thread factors the μ = 0 LBS system of a
-// source once and reuses it for all its targets. Per-pair results go to a journal (JSON lines)
-// as they finish: a killed run resumes from it and ends with identical results. Work can be
+// The pairwise engine (docs/method.md §7, §9): every ordered pair i ≠ j of a collection is
+// registered and mapped. Threads work over source shapes, so each thread factors the μ = 0 LBS
+// system of a source once and reuses it for all its targets. Per-pair results go to a journal (JSON
+// lines) as they finish: a killed run resumes from it and ends with identical results. Work can be
 // split into shards (sources i with i mod n = k) and merged afterwards.
 #include <filesystem>
 #include <string>

@@ -1,6 +1,6 @@
 #pragma once
-// Progress of a long run (SPEC §8): on a terminal one self-overwriting line with done/total,
-// rate and ETA; otherwise (CI, files) plain lines at every 10 %.
+// Progress of a long run (docs/method.md §8): on a terminal one self-overwriting line with
+// done/total, rate and ETA; otherwise (CI, files) plain lines at every 10 %.
 #include <atomic>
 #include <chrono>
 #include <cstdio>

@@ -1,5 +1,5 @@
 #pragma once
-// Turns a loaded RunConfig into plugin instances and the resolved config (SPEC §8): every
+// Turns a loaded RunConfig into plugin instances and the resolved config (docs/method.md §8): every
 // slot's params read strictly by its plugin and written back with all defaults filled in,
 // relative paths made absolute. Feeding the resolved config back reproduces the run.
 #include <memory>

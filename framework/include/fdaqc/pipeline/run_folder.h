@@ -1,6 +1,6 @@
 #pragma once
-// One folder per run (SPEC §8): the resolved configuration, a provenance record, a log, and
-// the results, every file written atomically.
+// One folder per run (docs/method.md §8): the resolved configuration, a provenance record, a log,
+// and the results, every file written atomically.
 #include <chrono>
 #include <filesystem>
 #include <fstream>

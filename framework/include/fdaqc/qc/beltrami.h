@@ -1,5 +1,5 @@
 #pragma once
-// Beltrami coefficient of a piecewise-linear map (SPEC §5, paper §2.2 eq. beltramieqt):
+// Beltrami coefficient of a piecewise-linear map (docs/method.md §5, paper §2.2 eq. beltramieqt):
 // on each face, with the P1 gradients of the source face, f_z = (f_x - i f_y)/2,
 // f_z̄ = (f_x + i f_y)/2, μ = f_z̄ / f_z.
 #include "fdaqc/core/beltrami_field.h"
@@ -8,8 +8,8 @@
 
 namespace fdaqc {
 
-/// The one overlap test (SPEC §5), used both for counting and for truncating: a face is flipped
-/// when |μ| ≥ 1 or μ is not finite (degenerate image).
+/// The one overlap test (docs/method.md §5), used both for counting and for truncating: a face is
+/// flipped when |μ| ≥ 1 or μ is not finite (degenerate image).
 inline bool is_flipped(const Complex& mu) { return !(std::abs(mu) < 1.0); }
 
 /// μ per face (#F) of the map source mesh → `mapped` (#V by 2). A face whose image is

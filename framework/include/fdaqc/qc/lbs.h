@@ -1,5 +1,5 @@
 #pragma once
-// Linear Beltrami Solver assembly (SPEC §5; paper §2.2 eq. lbs, Lam & Lui 2014). The map
+// Linear Beltrami Solver assembly (docs/method.md §5; paper §2.2 eq. lbs, Lam & Lui 2014). The map
 // f = u + iv with Beltrami coefficient μ solves ∇·(A_μ∇u) = 0, ∇·(A_μ∇v) = 0 with
 //   A_μ = [[α1, α2], [α2, α3]],  μ = ρ + iτ,
 //   α1 = ((ρ-1)² + τ²)/(1-|μ|²),  α2 = -2τ/(1-|μ|²),  α3 = ((ρ+1)² + τ²)/(1-|μ|²).

@@ -1,7 +1,7 @@
 #pragma once
 // Figures (PNG and SVG from the same drawing code): a Figure is a grid of Panels; a panel
-// records primitives in world coordinates (y up, SPEC §1) and is laid out and drawn only when
-// the figure is saved, so its data bounds can follow its content and one figure can be saved
+// records primitives in world coordinates (y up, docs/method.md §1) and is laid out and drawn only
+// when the figure is saved, so its data bounds can follow its content and one figure can be saved
 // to several formats. Shape panels keep a 1:1 aspect ratio; chart panels (set_axes(true)) get
 // axes with nice ticks, labels, grid and legend. No Cairo type appears here: the renderer is
 // private to src/viz (PIMPL), as CHOLMOD is to the solvers.
@@ -74,7 +74,7 @@ struct PixelToWorld {
   double xx = 1.0, xy = 0.0, x0 = 0.0;
   double yx = 0.0, yy = -1.0, y0 = 0.0;
 
-  /// The convention of SPEC §1: x_world = scale·x, y_world = scale·((height - 1) - y).
+  /// The convention of docs/method.md §1: x_world = scale·x, y_world = scale·((height - 1) - y).
   static PixelToWorld y_up(int height, double scale = 1.0) {
     return {scale, 0.0, 0.0, 0.0, -scale, scale * (height - 1)};
   }
