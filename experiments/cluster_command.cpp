@@ -167,7 +167,8 @@ void add_cluster_command(CLI::App& app) {
     folder.start(provenance);
     try {
       run_cluster_stage(input, loaded.config.analysis, *pipeline.clusterer,
-                        loaded.config.clusterer.type, loaded.config.seed, folder, threads);
+                        loaded.config.clusterer.type, loaded.config.seed, folder, threads,
+                        loaded.config.figures);
     } catch (const std::exception& e) {
       folder.log(std::string("error: ") + e.what());
       folder.finish("failed");

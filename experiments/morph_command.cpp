@@ -74,7 +74,7 @@ void add_morph_command(CLI::App& app) {
       const PairMorph m =
           morph_pair(sa, sb, *pipeline.registrar, *pipeline.overlap_corrector, systems, options);
       const nlohmann::json j =
-          write_morph_outputs(folder, "", sa, sb, m, pipeline, c.morph.figures);
+          write_morph_outputs(folder, "", sa, sb, m, pipeline, c.morph.figures, c.figures);
       folder.log("morph " + a.id + " -> " + b.id + ": " + std::to_string(options.steps) +
                  " steps, status " + to_string(m.morph.status));
       folder.finish(to_string(m.morph.status));

@@ -110,8 +110,8 @@ void add_register_command(CLI::App& app) {
             << num(matched(i, 0)) << "," << num(matched(i, 1)) << "\n";
       write_file_atomic(folder.file("correspondence.csv"), csv.str());
       write_correspondence_figure(ca, cb, res,
-                                  a.id + " -> " + b.id + " (" + loaded.config.registrar.type + ")",
-                                  folder.file("figures/correspondence"));
+                                  a.id + " → " + b.id + " (" + loaded.config.registrar.type + ")",
+                                  folder.file("figures/correspondence"), loaded.config.figures);
       folder.log("register " + a.id + " -> " + b.id + ": d_FDA " + num(res.distance));
       if (!r.json) std::cerr << "fdaqc: results in " << r.out << "\n";
     }

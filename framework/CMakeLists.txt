@@ -30,7 +30,7 @@ fdaqc_add_module(io
 
 fdaqc_add_module(viz
   SOURCES color.cpp figure.cpp figure_categories.cpp figure_draw.cpp figure_items.cpp
-          figure_layout.cpp figure_panel.cpp ticks.cpp
+          figure_layout.cpp figure_panel.cpp figure_svg.cpp ticks.cpp
   PUBLIC core Eigen3::Eigen
   PRIVATE PkgConfig::CAIRO)
 

@@ -171,7 +171,7 @@ void write_figure(const AblationConfig& c, const std::vector<AblationRow>& rows,
                   const std::filesystem::path& stem) {
   const int n = static_cast<int>(rows.size());
   viz::Figure fig({.width = 1250,
-                   .height = 130 + 26 * std::max(n, 3),
+                   .height = 130.0 + 26.0 * std::max(n, 3),
                    .cols = 2,
                    .title = "ablation of " + std::filesystem::path(c.base).filename().string() +
                             ": " + std::to_string(n) + " variants"});

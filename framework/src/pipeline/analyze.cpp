@@ -86,7 +86,8 @@ void finish_analysis(const std::vector<Specimen>& specimens, const std::vector<P
                           ? loaded.config.threads
                           : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   run_cluster_stage(stage, loaded.config.analysis, *pipeline.clusterer,
-                    loaded.config.clusterer.type, loaded.config.seed, folder, threads);
+                    loaded.config.clusterer.type, loaded.config.seed, folder, threads,
+                    loaded.config.figures);
 }
 
 void run_analyze(const LoadedConfig& loaded, const ResolvedPipeline& pipeline,

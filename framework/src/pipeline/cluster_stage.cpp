@@ -19,6 +19,7 @@
 #include "fdaqc/core/errors.h"
 #include "fdaqc/io/csv.h"
 #include "fdaqc/viz/figure.h"
+#include "figure_style.h"
 
 namespace fdaqc {
 
@@ -90,7 +91,7 @@ Points2 convex_hull(std::vector<Vec2> p) {
 }
 
 void write_beta_figure(const analysis::BetaSweepResult& sweep, const std::string& title,
-                       const std::filesystem::path& stem) {
+                       const std::filesystem::path& stem, const FiguresConfig& figures) {
   const Eigen::Index n = static_cast<Eigen::Index>(sweep.rows.size());
   Eigen::VectorXd beta(n), ari(n), nmi(n), pur(n), loo(n), sil(n);
   for (Eigen::Index k = 0; k < n; ++k) {
@@ -102,11 +103,18 @@ void write_beta_figure(const analysis::BetaSweepResult& sweep, const std::string
     loo(k) = r.loo_1nn;
     sil(k) = r.silhouette;
   }
-  viz::Figure fig({.width = 900, .height = 520, .title = title});
+  viz::Figure fig(figure_options(figures, {.width = 900, .height = 520, .title = title}));
   viz::Panel& p = fig.panel(0);
   p.set_axes(true).set_grid(true).set_x_label("β (weight of the boundary term D_FDA)");
   const double lo = std::min({0.0, ari.minCoeff(), sil.minCoeff()}) - 0.02;
-  p.set_y_label("score").set_x_range(0, 1).set_y_range(lo, 1.02);
+  // Headroom above the scores (all ≤ 1) for the β* and β_sil labels, so no curve runs under
+  // them; ticks stop at 1.
+  const double top = 1.0 + 0.12 * (1.0 - lo);
+  p.set_y_label("score").set_x_range(0, 1).set_y_range(lo, top);
+  std::vector<double> yt;
+  for (double v : {-1.0, -0.8, -0.6, -0.4, -0.2, 0.0, 0.2, 0.4, 0.6, 0.8, 1.0})
+    if (v >= lo) yt.push_back(v);
+  p.set_y_ticks(yt);
   p.line(beta, ari, {.color = viz::category_color(0), .width = 2.0}, "ARI");
   p.line(beta, nmi, {.color = viz::category_color(1), .width = 2.0}, "NMI");
   p.line(beta, pur, {.color = viz::category_color(2), .width = 2.0}, "purity");
@@ -114,23 +122,38 @@ void write_beta_figure(const analysis::BetaSweepResult& sweep, const std::string
          "LOO 1-NN accuracy");
   p.line(beta, sil, {.color = viz::category_color(4), .width = 1.5, .dash = {2, 2}},
          "silhouette (label-free)");
-  char label[64];
-  std::snprintf(label, sizeof label, "β* = %.2f", sweep.best_beta);
-  p.vline(sweep.best_beta, {.color = viz::colors::dark_grey, .dash = {5, 3}}, label);
+  // The two labels sit on two rows of the headroom (β* above β_sil), kept inside the plot.
+  auto label_at = [&](double x, double row, const std::string& text, const viz::RGBA& color) {
+    p.text(Vec2(std::clamp(x, 0.07, 0.93), 1.0 + row * (top - 1.0)), text,
+           {.color = color, .bold = true});
+  };
+  p.vline(sweep.best_beta, {.color = viz::colors::dark_grey, .dash = {5, 3}});
+  label_at(sweep.best_beta, 0.72, "β* = " + format_fixed(sweep.best_beta, 2),
+           viz::colors::dark_grey);
   const double bs = sweep.rows[static_cast<size_t>(sweep.best_silhouette)].beta;
   if (bs != sweep.best_beta) {
-    std::snprintf(label, sizeof label, "β_sil = %.2f", bs);
-    p.vline(bs, {.color = viz::category_color(4), .dash = {2, 2}}, label);
+    p.vline(bs, {.color = viz::category_color(4), .dash = {2, 2}});
+    label_at(bs, 0.3, "β_sil = " + format_fixed(bs, 2), viz::category_color(4));
   }
   p.set_legend(viz::LegendPosition::OutsideRight);
-  fig.save_png_and_svg(stem);
+  save_figure(fig, stem, figures);
 }
 
 void write_mds_figure(const analysis::MdsResult& mds, const std::vector<std::string>& ids,
                       const std::vector<int>& labels, const std::vector<std::string>& label_names,
                       const std::vector<int>& clusters, const AnalysisOptions& options,
-                      const std::string& title, const std::filesystem::path& stem) {
-  viz::Figure fig({.width = 900, .height = 640, .title = title});
+                      const std::string& title, const std::filesystem::path& stem,
+                      const FiguresConfig& figures) {
+  Points2 xy(mds.coordinates.rows(), 2);
+  xy.col(0) = mds.coordinates.col(0);
+  xy.col(1) = mds.coordinates.cols() > 1 ? Eigen::VectorXd(mds.coordinates.col(1))
+                                         : Eigen::VectorXd::Zero(mds.coordinates.rows());
+  // The canvas follows the data's aspect ratio (equal axes), so the scatter fills it instead of
+  // leaving half of it empty; the legend (about 230 px) and axes take the rest.
+  const double rx = std::max(1e-12, xy.col(0).maxCoeff() - xy.col(0).minCoeff());
+  const double ry = std::max(1e-12, xy.col(1).maxCoeff() - xy.col(1).minCoeff());
+  const double height = std::clamp(600.0 * ry / rx + 150.0, 420.0, 900.0);
+  viz::Figure fig(figure_options(figures, {.width = 900, .height = height, .title = title}));
   viz::Panel& p = fig.panel(0);
   // Share of the variance on each axis: λ_k / Σ max(λ, 0) (classical MDS, docs/analysis.md).
   const double total = mds.eigenvalues.cwiseMax(0.0).sum();
@@ -143,10 +166,6 @@ void write_mds_figure(const analysis::MdsResult& mds, const std::vector<std::str
     return std::string(s);
   };
   p.set_axes(true).set_grid(true).set_equal_aspect(true).set_x_label(axis(0)).set_y_label(axis(1));
-  Points2 xy(mds.coordinates.rows(), 2);
-  xy.col(0) = mds.coordinates.col(0);
-  xy.col(1) = mds.coordinates.cols() > 1 ? Eigen::VectorXd(mds.coordinates.col(1))
-                                         : Eigen::VectorXd::Zero(mds.coordinates.rows());
   // Label names go just above the top vertex of their hull, drawn over the markers.
   std::vector<std::pair<Vec2, std::string>> hull_names;
   const double lift = 0.035 * std::max(1e-12, xy.col(1).maxCoeff() - xy.col(1).minCoeff());
@@ -171,14 +190,58 @@ void write_mds_figure(const analysis::MdsResult& mds, const std::vector<std::str
       }
     }
   }
+  // Colour = cluster, largest first; all singletons share one grey, so that a clusterer that
+  // leaves many specimens alone (GEN on a sparse graph) does not spend the palette on them. Each
+  // legend row says what the cluster holds: its size and its commonest labels.
   int n_clusters = 0;
   for (int c : clusters) n_clusters = std::max(n_clusters, c + 1);
+  std::vector<int> size(static_cast<size_t>(n_clusters), 0);
+  for (int c : clusters) ++size[static_cast<size_t>(c)];
+  std::vector<int> order;
+  for (int c = 0; c < n_clusters; ++c)
+    if (size[static_cast<size_t>(c)] > 1) order.push_back(c);
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+    return size[static_cast<size_t>(a)] > size[static_cast<size_t>(b)];
+  });
+  std::vector<int> slot(static_cast<size_t>(n_clusters), static_cast<int>(order.size()));
+  for (size_t k = 0; k < order.size(); ++k)
+    slot[static_cast<size_t>(order[k])] = static_cast<int>(k);
+  const int singletons = n_clusters - static_cast<int>(order.size());
+  std::vector<int> color_category;
+  for (int c : clusters) color_category.push_back(slot[static_cast<size_t>(c)]);
+  auto composition = [&](int c) {
+    std::map<int, int> by_label;
+    for (size_t k = 0; k < clusters.size(); ++k)
+      if (clusters[k] == c) ++by_label[labels[k]];
+    std::vector<std::pair<int, int>> v(by_label.begin(), by_label.end());
+    std::stable_sort(v.begin(), v.end(), [](auto& a, auto& b) { return a.second > b.second; });
+    std::string s;
+    for (size_t k = 0; k < std::min<size_t>(v.size(), 3); ++k) {
+      const auto l = static_cast<size_t>(v[k].first);
+      s += (k ? ", " : "") + (l < label_names.size() ? label_names[l] : std::to_string(l)) + " " +
+           std::to_string(v[k].second);
+    }
+    return s + (v.size() > 3 ? ", …" : "");
+  };
   std::vector<std::string> cluster_names;
-  for (int c = 0; c < n_clusters; ++c) cluster_names.push_back("cluster " + std::to_string(c));
-  viz::scatter_by_category(p, xy, labels, clusters, label_names, cluster_names, "label", "cluster");
+  std::vector<viz::RGBA> palette;
+  for (size_t k = 0; k < order.size(); ++k) {
+    const int c = order[k];
+    cluster_names.push_back(std::to_string(c) + ": " +
+                            std::to_string(size[static_cast<size_t>(c)]) + " (" + composition(c) +
+                            ")");
+    palette.push_back(viz::category_color(static_cast<int>(k)));
+  }
+  if (singletons > 0) {
+    cluster_names.push_back(std::to_string(singletons) + " singleton" +
+                            (singletons > 1 ? "s" : ""));
+    palette.push_back(viz::colors::grey);
+  }
+  viz::scatter_by_category(p, xy, labels, color_category, label_names, cluster_names, "label",
+                           "cluster: size (labels)", 9.0, palette);
   for (const auto& [at, name] : hull_names) p.text(at, name, {.color = viz::colors::dark_grey});
   if (options.mds_ids) p.labels(xy, ids, {.font_size = 9.0});
-  fig.save_png_and_svg(stem);
+  save_figure(fig, stem, figures);
 }
 
 }  // namespace
@@ -199,7 +262,7 @@ void report_warning(RunFolder& folder, const std::string& text) {
 
 void run_cluster_stage(const ClusterStageInput& input, const AnalysisOptions& options,
                        const Clusterer& clusterer, const std::string& clusterer_name, int seed,
-                       RunFolder& folder, int threads) {
+                       RunFolder& folder, int threads, const FiguresConfig& figures) {
   const int n_all = static_cast<int>(input.ids.size());
   const bool single = input.interior.size() == 0;
   if (input.labels.size() != input.ids.size() || input.boundary.rows() != n_all ||
@@ -405,11 +468,11 @@ void run_cluster_stage(const ClusterStageInput& input, const AnalysisOptions& op
     char title[256];
     std::snprintf(title, sizeof title, "β sweep (%s): β* = %.2f, ARI %.3f, NMI %.3f",
                   clusterer_name.c_str(), best.beta, best.ari, best.nmi);
-    write_beta_figure(sweep, title, folder.file("figures/beta_sweep"));
+    write_beta_figure(sweep, title, folder.file("figures/beta_sweep"), figures);
     std::snprintf(title, sizeof title, "classical MDS of D(β* = %.2f): %d clusters", best.beta,
                   best.n_clusters);
     write_mds_figure(mds, ids, labels, label_names, sweep.best_clustering.labels, options, title,
-                     folder.file("figures/mds"));
+                     folder.file("figures/mds"), figures);
   }
   std::string line = "analysis: beta* = " + num(best.beta) + ", ARI " + num(best.ari) + ", NMI (" +
                      options.nmi + ") " + num(best.nmi) + ", purity " + num(best.purity) + ", " +

@@ -2,24 +2,57 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "fdaqc/io/image.h"
 #include "fdaqc/viz/figure.h"
+#include "figure_style.h"
 
 namespace fdaqc {
 
+viz::FigureOptions figure_options(const FiguresConfig& figures, viz::FigureOptions defaults) {
+  const viz::PageSetup page{.width = figures.width,
+                            .height = figures.height,
+                            .unit = figures.unit,
+                            .dpi = figures.dpi,
+                            .font_size = figures.font_size};
+  return page.apply(std::move(defaults));
+}
+
+void save_figure(const viz::Figure& fig, const std::filesystem::path& stem,
+                 const FiguresConfig& figures) {
+  fig.save_formats(stem, figures.formats);
+}
+
+viz::Colormap sequential_map(const FiguresConfig& figures) {
+  return viz::colormap_by_name(figures.colormap);
+}
+viz::Colormap diverging_map(const FiguresConfig& figures) {
+  return viz::colormap_by_name(figures.diverging);
+}
+
+std::string format_fixed(double value, int decimals) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, value);
+  std::string s = buf;
+  // "-0.0", "-0.00": every digit zero, so the sign says nothing.
+  if (s.front() == '-' && s.find_first_not_of("-0.") == std::string::npos) s.erase(0, 1);
+  return s;
+}
+
 void write_specimen_figure(const Specimen& specimen, const ClosedCurve& resampled,
-                           const std::filesystem::path& stem) {
+                           const std::filesystem::path& stem, const FiguresConfig& figures) {
   int width = 900, height = 700;
   if (specimen.frame && specimen.frame->width > 0 && specimen.frame->height > 0) {
     const double aspect =
         static_cast<double>(specimen.frame->height) / static_cast<double>(specimen.frame->width);
     height = std::clamp(static_cast<int>(width * aspect) + 90, 300, 1200);
   }
-  viz::Figure fig(
-      {.width = width,
-       .height = height,
-       .title = specimen.id + (specimen.label.empty() ? "" : "  (" + specimen.label + ")")});
+  viz::Figure fig(figure_options(
+      figures,
+      {.width = static_cast<double>(width),
+       .height = static_cast<double>(height),
+       .title = specimen.id + (specimen.label.empty() ? "" : "  (" + specimen.label + ")")}));
   viz::Panel& p = fig.panel(0);
   if (specimen.frame && !specimen.frame->image_path.empty() &&
       std::filesystem::exists(specimen.frame->image_path)) {
@@ -32,51 +65,100 @@ void write_specimen_figure(const Specimen& specimen, const ClosedCurve& resample
            "resampled (" + std::to_string(resampled.size()) + ")");
   if (specimen.landmarks.size() > 0) p.landmarks(specimen.landmarks.points);
   p.set_legend(viz::LegendPosition::BottomRight);
-  fig.save_png_and_svg(stem);
+  save_figure(fig, stem, figures);
 }
+
+namespace {
+
+// The point of closed polyline `pts` at parameter u ∈ [0, 1) (samples at i / n).
+Eigen::RowVector2d at_parameter(const Points2& pts, double u) {
+  const int n = static_cast<int>(pts.rows());
+  const double x = u * n;
+  const int j = static_cast<int>(std::floor(x)) % n;
+  const double w = x - std::floor(x);
+  return (1 - w) * pts.row(j) + w * pts.row((j + 1) % n);
+}
+
+}  // namespace
 
 void write_correspondence_figure(const SrvfCurve& source, const SrvfCurve& target,
                                  const RegistrationResult& registration, const std::string& title,
-                                 const std::filesystem::path& stem, int n_lines) {
+                                 const std::filesystem::path& stem, const FiguresConfig& figures,
+                                 const Points2& source_landmarks, const Points2& target_landmarks) {
   const Points2& s = source.preshape.points;
   // Target pre-shape rotated as the registration aligned it (R_θ acts on the target).
   Points2 t = target.preshape.points * registration.rotation_matrix.transpose();
-  const double gap = 0.15 * std::max(s.col(0).maxCoeff() - s.col(0).minCoeff(), 1e-9);
-  const double dx = s.col(0).maxCoeff() - t.col(0).minCoeff() + gap;
-  t.col(0).array() += dx;
+  // Landmarks in the same pre-shape frames (centroid removed, unit length, target rotated).
+  auto to_preshape = [](const Points2& lm, const SrvfCurve& c) {
+    Points2 out = (lm.rowwise() - c.centroid.transpose()) / c.length;
+    return out;
+  };
+  const bool with_landmarks =
+      source_landmarks.rows() > 0 && source_landmarks.rows() == target_landmarks.rows();
+  Points2 ls = with_landmarks ? to_preshape(source_landmarks, source) : Points2(0, 2);
+  Points2 lt = with_landmarks ? Points2(to_preshape(target_landmarks, target) *
+                                        registration.rotation_matrix.transpose())
+                              : Points2(0, 2);
+  // Offset the target across the pair's long axis: elongated shapes (a wing, a long leaf) are
+  // stacked, so the lines cross the gap roughly perpendicular to the outlines and stay apart.
+  const double wx = std::max(s.col(0).maxCoeff(), t.col(0).maxCoeff()) -
+                    std::min(s.col(0).minCoeff(), t.col(0).minCoeff());
+  const double wy = std::max(s.col(1).maxCoeff(), t.col(1).maxCoeff()) -
+                    std::min(s.col(1).minCoeff(), t.col(1).minCoeff());
+  const bool stack = wx >= wy;  // long axis horizontal: target below the source
+  Eigen::RowVector2d shift = Eigen::RowVector2d::Zero();
+  if (stack)
+    shift(1) = s.col(1).minCoeff() - t.col(1).maxCoeff() - 0.45 * std::max(wy, 1e-9);
+  else
+    shift(0) = s.col(0).maxCoeff() - t.col(0).minCoeff() + 0.45 * std::max(wx, 1e-9);
+  t.rowwise() += shift;
+  if (with_landmarks) lt.rowwise() += shift;
+
   const Eigen::VectorXd u = registration.correspondence_at_samples();
   const int n = static_cast<int>(s.rows());
-  const int lines = std::max(1, std::min(n_lines, n));
-  Points2 from(lines, 2), to(lines, 2);
+  const int lines = std::clamp(figures.correspondence_lines, 1, n);
+  const viz::ColorScale param{sequential_map(figures), 0.0, 1.0};
+  const double w0 = stack ? 1000 : 1100, h0 = stack ? 760 : 560;
+  viz::Figure fig(figure_options(figures, {.width = w0, .height = h0, .title = title}));
+  viz::Panel& p = fig.panel(0);
+  // Which shape is which goes in the legend, not on the shapes (landmark numbers live there).
+  p.outline(s, {.color = viz::colors::black, .width = 1.8}, "source");
+  p.outline(t, {.color = viz::RGBA::hex(0x7A7A7A), .width = 1.8}, "target (registered)");
+  // Every k-th sample, coloured by its source parameter i / n (t = 0 is the seed point).
   for (int k = 0; k < lines; ++k) {
     const int i = static_cast<int>(std::lround(static_cast<double>(k) * n / lines)) % n;
-    from.row(k) = s.row(i);
-    const double x = u(i) * n;
-    const int j = static_cast<int>(std::floor(x)) % n;
-    const double w = x - std::floor(x);
-    to.row(k) = (1 - w) * t.row(j) + w * t.row((j + 1) % n);
+    Points2 from(1, 2), to(1, 2);
+    from.row(0) = s.row(i);
+    to.row(0) = at_parameter(t, u(i));
+    const viz::RGBA c = param(static_cast<double>(i) / n);
+    p.segments(from, to, {.color = c.with_alpha(0.7), .width = 0.9});
+    p.points(from, {.size = 5, .fill = c, .edge = viz::colors::white, .edge_width = 0.6});
+    p.points(to, {.size = 5, .fill = c, .edge = viz::colors::white, .edge_width = 0.6});
   }
-  viz::Figure fig({.width = 1000, .height = 560, .title = title});
-  viz::Panel& p = fig.panel(0);
-  p.segments(from, to, {.color = viz::colors::black, .width = 0.8});
-  p.outline(s, {.color = viz::colors::red, .width = 2.0}, "source");
-  p.outline(t, {.color = viz::colors::blue, .width = 2.0}, "target (registered)");
-  p.points(from, {.size = 4, .fill = viz::colors::black, .edge_width = 0});
-  p.points(to, {.size = 4, .fill = viz::colors::black, .edge_width = 0});
-  char buf[160];
-  std::snprintf(buf, sizeof buf, "d_FDA = %.4f rad, rotation %.1f deg, shift %d samples",
-                registration.distance, registration.rotation * 180.0 / M_PI,
-                registration.shift_samples);
-  p.set_title(buf);
-  p.set_legend(viz::LegendPosition::BottomRight);
-  fig.save_png_and_svg(stem);
+  if (with_landmarks) {
+    const viz::LineStyle pair{.color = viz::colors::red, .width = 2.2, .dash = {6, 3}};
+    p.segments(ls, lt, pair);
+    p.add_legend_entry(
+        {.label = "landmark pair", .line = pair, .marker = std::nullopt, .header = false});
+    p.landmarks(ls, {.size = 8, .fill = viz::colors::red});
+    p.landmarks(lt, {.size = 8, .fill = viz::colors::red});
+  }
+  p.colorbar(param, "source arc-length parameter t");
+  p.set_title("d_FDA = " + format_fixed(registration.distance, 4) + " rad, rotation " +
+              format_fixed(registration.rotation * 180.0 / M_PI, 1) + "°, seed shift " +
+              std::to_string(registration.shift_samples) +
+              (std::abs(registration.shift_samples) == 1 ? " sample, " : " samples, ") +
+              std::to_string(lines) + " of " + std::to_string(n) + " lines");
+  p.set_legend(viz::LegendPosition::Best);
+  save_figure(fig, stem, figures);
 }
 
 void write_map_figure(const TriMesh& source_mesh, const MapResult& map,
                       const ClosedCurve& target_outline, const Points2& source_landmarks,
                       const Points2& target_landmarks, const std::string& title,
-                      const std::filesystem::path& stem) {
-  viz::Figure fig({.width = 1500, .height = 560, .cols = 3, .title = title});
+                      const std::filesystem::path& stem, const FiguresConfig& figures) {
+  viz::Figure fig(
+      figure_options(figures, {.width = 1500, .height = 560, .cols = 3, .title = title}));
   TriMesh image = source_mesh;
   image.vertices = map.mapped;
   viz::Panel& a = fig.panel(0);
@@ -94,15 +176,14 @@ void write_map_figure(const TriMesh& source_mesh, const MapResult& map,
   Eigen::VectorXd abs_mu = map.mu.cwiseAbs();
   for (Eigen::Index f = 0; f < abs_mu.size(); ++f)
     if (!std::isfinite(abs_mu(f))) abs_mu(f) = 1.0;
-  char buf[160];
-  std::snprintf(buf, sizeof buf, "|mu| (mean %.3f, max %.3f, flipped %d)", map.mean_abs_mu,
-                map.max_abs_mu, map.flipped_faces);
-  c.set_title(buf);
+  c.set_title("|μ| (mean " + format_fixed(map.mean_abs_mu, 3) + ", max " +
+              format_fixed(map.max_abs_mu, 3) + ", flipped " + std::to_string(map.flipped_faces) +
+              ")");
   const double vmax = std::max(1e-6, std::min(1.0, abs_mu.maxCoeff()));
-  const viz::ColorScale scale{viz::Colormap::Viridis, 0.0, vmax};
+  const viz::ColorScale scale{sequential_map(figures), 0.0, vmax};
   c.mesh(image, abs_mu, scale, {.color = viz::RGBA::hex(0x222222, 0.15), .width = 0.2});
-  c.colorbar(scale, "|mu|");
-  fig.save_png_and_svg(stem);
+  c.colorbar(scale, "|μ|", viz::extend_for(abs_mu, 0.0, vmax));
+  save_figure(fig, stem, figures);
 }
 
 }  // namespace fdaqc

@@ -30,7 +30,8 @@ void run_inspect(const LoadedConfig& loaded, RunFolder& folder) {
   for (size_t k = 0; k < specimens.size(); ++k) {
     const Specimen& s = specimens[k];
     const ClosedCurve resampled = resample_arc_length(s.outline, c.dataset.n_samples);
-    if (c.inspect.figures) write_specimen_figure(s, resampled, folder.file("figures/" + names[k]));
+    if (c.inspect.figures)
+      write_specimen_figure(s, resampled, folder.file("figures/" + names[k]), c.figures);
     csv << k << "," << io::csv_field(s.id) << "," << io::csv_field(s.label) << ","
         << io::csv_field(s.source) << "," << s.outline.size() << "," << s.landmarks.size() << ","
         << signed_area(s.outline) << "," << perimeter(s.outline) << ","

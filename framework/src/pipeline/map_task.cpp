@@ -131,11 +131,11 @@ MapTaskSummary map_specimens(const LoadedConfig& loaded, const ResolvedPipeline&
   write_file_atomic(folder.file("corrector_log.csv"), iterations.str());
 
   if (c.map.figures) {
-    write_correspondence_figure(sa.curve, sb.curve, m.registration,
-                                a.id + " -> " + b.id + " (" + c.registrar.type + ")",
-                                folder.file("figures/correspondence"));
+    write_correspondence_figure(
+        sa.curve, sb.curve, m.registration, a.id + " → " + b.id + " (" + c.registrar.type + ")",
+        folder.file("figures/correspondence"), c.figures, sa.landmarks, sb.landmarks);
     write_map_figure(sa.mesh.mesh, m.map, sb.curve.original, sa.landmarks, sb.landmarks,
-                     a.id + " -> " + b.id + " (FDA-QC map)", folder.file("figures/map"));
+                     a.id + " → " + b.id + " (FDA-QC map)", folder.file("figures/map"), c.figures);
   }
 
   const nlohmann::json j = record_to_json(s);

@@ -21,6 +21,7 @@
 #include "fdaqc/pipeline/progress.h"
 #include "fdaqc/qc/beltrami.h"
 #include "fdaqc/viz/figure.h"
+#include "figure_style.h"
 
 namespace fdaqc {
 
@@ -75,69 +76,103 @@ TriMesh at_frame(const TriMesh& mesh, const MorphFrame& frame) {
 
 void write_morph_sequence_figure(const TriMesh& mesh, const MorphResult& morph,
                                  const std::string& title, const std::filesystem::path& stem,
-                                 int max_panels) {
+                                 int max_panels, const FiguresConfig& figures) {
   const std::vector<int> shown = spread(static_cast<int>(morph.frames.size()), max_panels);
   const int cols = static_cast<int>(shown.size());
-  viz::Figure fig(
-      {.width = std::max(600, 270 * cols), .height = 380, .cols = cols, .title = title});
+  viz::Figure fig(figure_options(
+      figures,
+      {.width = std::max(600.0, 270.0 * cols), .height = 380, .cols = cols, .title = title}));
   for (int c = 0; c < cols; ++c) {
     const MorphFrame& f = morph.frames[static_cast<size_t>(shown[static_cast<size_t>(c)])];
     viz::Panel& p = fig.panel(c);
-    p.set_title("tau = " + tau_label(f.tau) +
+    p.set_title("τ = " + tau_label(f.tau) +
                 (f.flipped_faces ? " (" + std::to_string(f.flipped_faces) + " flipped)" : ""));
     p.mesh_wireframe(at_frame(mesh, f), {.color = viz::RGBA::hex(0x2F5D3A, 0.55), .width = 0.35},
                      viz::RGBA::hex(0xCFE8C8));
     p.outline(f.boundary, {.color = viz::RGBA::hex(0x1B4D2B), .width = 1.4});
   }
   fig.share_bounds();
-  fig.save_png_and_svg(stem);
+  save_figure(fig, stem, figures);
 }
+
+namespace {
+
+/// Symmetric colour scales of one growth figure: a half range per row (the config's, else the
+/// 99th percentile of |deviation| over the columns shown, so that a few sliver faces do not wash
+/// out the map) and which ends are exceeded (extend triangles on the colour bars).
+struct GrowthScales {
+  viz::ColorScale area, rotation;
+  viz::Extend area_extend = viz::Extend::Neither, rotation_extend = viz::Extend::Neither;
+};
+
+GrowthScales growth_scales(const std::vector<const MorphTransition*>& steps, double area_center,
+                           const FiguresConfig& figures) {
+  double half_a = 1e-3, half_p = 1e-4;
+  for (const MorphTransition* t : steps) {
+    half_a =
+        std::max(half_a, quantile((t->area_change.array() - area_center).abs().matrix(), 0.99));
+    half_p = std::max(half_p, quantile(t->rotation_change.cwiseAbs(), 0.99));
+  }
+  if (figures.area_range > 0) half_a = figures.area_range;
+  if (figures.rotation_range > 0) half_p = figures.rotation_range;
+  GrowthScales g{viz::ColorScale::centered(area_center, half_a, diverging_map(figures)),
+                 viz::ColorScale::centered(0.0, half_p, diverging_map(figures))};
+  auto merge = [](viz::Extend a, viz::Extend b) {
+    const bool lo = a == viz::Extend::Min || a == viz::Extend::Both || b == viz::Extend::Min ||
+                    b == viz::Extend::Both;
+    const bool hi = a == viz::Extend::Max || a == viz::Extend::Both || b == viz::Extend::Max ||
+                    b == viz::Extend::Both;
+    return lo && hi ? viz::Extend::Both
+           : lo     ? viz::Extend::Min
+           : hi     ? viz::Extend::Max
+                    : viz::Extend::Neither;
+  };
+  for (const MorphTransition* t : steps) {
+    g.area_extend = merge(g.area_extend, viz::extend_for(t->area_change, g.area.vmin, g.area.vmax));
+    g.rotation_extend = merge(
+        g.rotation_extend, viz::extend_for(t->rotation_change, g.rotation.vmin, g.rotation.vmax));
+  }
+  return g;
+}
+
+}  // namespace
 
 void write_growth_maps_figure(const TriMesh& mesh, const MorphResult& morph,
                               const std::string& title, const std::filesystem::path& stem,
-                              int max_columns) {
+                              int max_columns, const FiguresConfig& figures) {
   const std::vector<int> shown = spread(static_cast<int>(morph.transitions.size()), max_columns);
   const int cols = static_cast<int>(shown.size());
   // One scale per row over the transitions shown: Δ_A diverging around 1 (no change), Δ_p
-  // around 0; the range is the 99th percentile of the deviation so a few sliver faces do not
-  // wash out the map (values beyond it take the end colours).
-  double half_a = 1e-3, half_p = 1e-4;
-  for (int i : shown) {
-    const MorphTransition& t = morph.transitions[static_cast<size_t>(i)];
-    half_a = std::max(half_a, quantile((t.area_change.array() - 1.0).abs().matrix(), 0.99));
-    half_p = std::max(half_p, quantile(t.rotation_change.cwiseAbs(), 0.99));
-  }
-  const viz::ColorScale scale_a = viz::ColorScale::centered(1.0, half_a);
-  const viz::ColorScale scale_p = viz::ColorScale::centered(0.0, half_p);
-  viz::Figure fig({.width = std::max(700, 300 * cols + 120),
-                   .height = 700,
-                   .rows = 2,
-                   .cols = cols,
-                   .title = title});
+  // around 0.
+  std::vector<const MorphTransition*> steps;
+  for (int i : shown) steps.push_back(&morph.transitions[static_cast<size_t>(i)]);
+  const GrowthScales g = growth_scales(steps, 1.0, figures);
+  viz::Figure fig(figure_options(figures, {.width = std::max(700.0, 300.0 * cols + 130),
+                                           .height = 700,
+                                           .rows = 2,
+                                           .cols = cols,
+                                           .title = title}));
   const viz::LineStyle wire{.color = viz::RGBA::hex(0x222222, 0.12), .width = 0.2};
   for (int c = 0; c < cols; ++c) {
-    const MorphTransition& t =
-        morph.transitions[static_cast<size_t>(shown[static_cast<size_t>(c)])];
+    const MorphTransition& t = *steps[static_cast<size_t>(c)];
     const MorphFrame& a = morph.frames[static_cast<size_t>(t.from)];
     const MorphFrame& b = morph.frames[static_cast<size_t>(t.to)];
     const TriMesh m = at_frame(mesh, b);
-    char buf[160];
-    std::snprintf(buf, sizeof buf, "tau %s -> %s: dA (area x%.3f)", tau_label(a.tau).c_str(),
-                  tau_label(b.tau).c_str(), t.outline_area_ratio);
     viz::Panel& top = fig.panel(0, c);
-    top.set_title(buf);
-    top.mesh(m, t.area_change, scale_a, wire);
-    std::snprintf(buf, sizeof buf, "dp (mean |dp| %.3g rad)", t.mean_abs_rotation);
+    top.set_title("τ " + tau_label(a.tau) + " → " + tau_label(b.tau) + ": area ×" +
+                  format_fixed(t.outline_area_ratio, 3));
+    top.mesh(m, t.area_change, g.area, wire);
     viz::Panel& bottom = fig.panel(1, c);
-    bottom.set_title(buf);
-    bottom.mesh(m, t.rotation_change, scale_p, wire);
-    if (c == cols - 1) {
-      top.colorbar(scale_a, "area change dA = det J");
-      bottom.colorbar(scale_p, "orientation change dp (rad)");
-    }
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.3g", t.mean_abs_rotation);
+    bottom.set_title(std::string("mean |Δ_p| ") + buf + " rad");
+    bottom.mesh(m, t.rotation_change, g.rotation, wire);
   }
+  // The bars get a column of their own, so every panel (and shape) is drawn at one scale.
+  fig.row_colorbar(0, g.area, "Δ_A = det J (area change)", g.area_extend);
+  fig.row_colorbar(1, g.rotation, "Δ_p (rad, orientation change)", g.rotation_extend);
   fig.share_bounds();
-  fig.save_png_and_svg(stem);
+  save_figure(fig, stem, figures);
 }
 
 namespace {
@@ -145,25 +180,26 @@ namespace {
 /// The series morph figure: one row per consecutive pair, its frames along the row.
 void write_series_sequence_figure(const std::vector<PreparedShape>& shapes,
                                   const std::vector<PairMorph>& morphs, const std::string& title,
-                                  const std::filesystem::path& stem, int max_panels = 6) {
+                                  const std::filesystem::path& stem, const FiguresConfig& figures,
+                                  int max_panels = 6) {
   const int rows = static_cast<int>(morphs.size());
   const std::vector<int> shown =
       spread(static_cast<int>(morphs.front().morph.frames.size()), max_panels);
   const int cols = static_cast<int>(shown.size());
-  viz::Figure fig({.width = std::max(600, 250 * cols),
-                   .height = 60 + 230 * rows,
-                   .rows = rows,
-                   .cols = cols,
-                   .title = title});
+  viz::Figure fig(figure_options(figures, {.width = std::max(600.0, 250.0 * cols),
+                                           .height = 60.0 + 230.0 * rows,
+                                           .rows = rows,
+                                           .cols = cols,
+                                           .title = title}));
   for (int r = 0; r < rows; ++r) {
     const MorphResult& m = morphs[static_cast<size_t>(r)].morph;
     const TriMesh& mesh = shapes[static_cast<size_t>(r)].mesh.mesh;
     for (int c = 0; c < cols; ++c) {
       const MorphFrame& f = m.frames[static_cast<size_t>(shown[static_cast<size_t>(c)])];
       viz::Panel& p = fig.panel(r, c);
-      std::string t = "tau = " + tau_label(f.tau);
-      if (c == 0) t = shapes[static_cast<size_t>(r)].specimen->id + " -> " + t;
-      if (c == cols - 1) t += " -> " + shapes[static_cast<size_t>(r) + 1].specimen->id;
+      std::string t = "τ = " + tau_label(f.tau);
+      if (c == 0) t = shapes[static_cast<size_t>(r)].specimen->id + " → " + t;
+      if (c == cols - 1) t += " → " + shapes[static_cast<size_t>(r) + 1].specimen->id;
       p.set_title(t);
       p.mesh_wireframe(at_frame(mesh, f), {.color = viz::RGBA::hex(0x2F5D3A, 0.5), .width = 0.3},
                        viz::RGBA::hex(0xCFE8C8));
@@ -171,52 +207,48 @@ void write_series_sequence_figure(const std::vector<PreparedShape>& shapes,
     }
   }
   fig.share_bounds();
-  fig.save_png_and_svg(stem);
+  save_figure(fig, stem, figures);
 }
 
 /// The series growth figure: one column per consecutive pair (one developmental step), the area
 /// and orientation change of the whole step f = f_1 on the later leaf, one colour scale per row.
 /// Whole steps between successive leaves change area by large factors, so the area row shows
-/// log2 Δ_A (0 = no change, ±1 = doubling/halving), symmetric in expansion and contraction.
+/// log₂ Δ_A (0 = no change, ±1 = doubling/halving), symmetric in expansion and contraction.
 void write_series_growth_figure(const std::vector<PreparedShape>& shapes,
                                 const std::vector<PairMorph>& morphs, const std::string& title,
-                                const std::filesystem::path& stem) {
+                                const std::filesystem::path& stem, const FiguresConfig& figures) {
   const int cols = static_cast<int>(morphs.size());
   std::vector<MorphTransition> steps;
-  double half_a = 1e-3, half_p = 1e-4;
   for (int c = 0; c < cols; ++c) {
     const TriMesh& mesh = shapes[static_cast<size_t>(c)].mesh.mesh;
     steps.push_back(growth_fields(mesh.faces, mesh.vertices,
                                   morphs[static_cast<size_t>(c)].morph.frames.back().vertices));
     steps.back().area_change = steps.back().area_change.array().log() / std::log(2.0);
-    half_a = std::max(half_a, quantile(steps.back().area_change.cwiseAbs(), 0.99));
-    half_p = std::max(half_p, quantile(steps.back().rotation_change.cwiseAbs(), 0.99));
   }
-  const viz::ColorScale scale_a = viz::ColorScale::centered(0.0, half_a);
-  const viz::ColorScale scale_p = viz::ColorScale::centered(0.0, half_p);
-  viz::Figure fig({.width = std::max(700, 300 * cols + 120),
-                   .height = 700,
-                   .rows = 2,
-                   .cols = cols,
-                   .title = title});
+  std::vector<const MorphTransition*> shown;
+  for (const auto& t : steps) shown.push_back(&t);
+  const GrowthScales g = growth_scales(shown, 0.0, figures);
+  viz::Figure fig(figure_options(figures, {.width = std::max(700.0, 300.0 * cols + 130),
+                                           .height = 700,
+                                           .rows = 2,
+                                           .cols = cols,
+                                           .title = title}));
   const viz::LineStyle wire{.color = viz::RGBA::hex(0x222222, 0.12), .width = 0.2};
   for (int c = 0; c < cols; ++c) {
     const TriMesh m = at_frame(shapes[static_cast<size_t>(c)].mesh.mesh,
                                morphs[static_cast<size_t>(c)].morph.frames.back());
     viz::Panel& top = fig.panel(0, c);
-    top.set_title(shapes[static_cast<size_t>(c)].specimen->id + " -> " +
-                  shapes[static_cast<size_t>(c) + 1].specimen->id + ": log2 dA");
-    top.mesh(m, steps[static_cast<size_t>(c)].area_change, scale_a, wire);
+    top.set_title(shapes[static_cast<size_t>(c)].specimen->id + " → " +
+                  shapes[static_cast<size_t>(c) + 1].specimen->id + ": log₂ Δ_A");
+    top.mesh(m, steps[static_cast<size_t>(c)].area_change, g.area, wire);
     viz::Panel& bottom = fig.panel(1, c);
-    bottom.set_title("dp");
-    bottom.mesh(m, steps[static_cast<size_t>(c)].rotation_change, scale_p, wire);
-    if (c == cols - 1) {
-      top.colorbar(scale_a, "log2 area change (log2 det J)");
-      bottom.colorbar(scale_p, "orientation change dp (rad)");
-    }
+    bottom.set_title("Δ_p");
+    bottom.mesh(m, steps[static_cast<size_t>(c)].rotation_change, g.rotation, wire);
   }
+  fig.row_colorbar(0, g.area, "log₂ Δ_A (log₂ det J)", g.area_extend);
+  fig.row_colorbar(1, g.rotation, "Δ_p (rad, orientation change)", g.rotation_extend);
   fig.share_bounds();
-  fig.save_png_and_svg(stem);
+  save_figure(fig, stem, figures);
 }
 
 }  // namespace
@@ -224,7 +256,7 @@ void write_series_growth_figure(const std::vector<PreparedShape>& shapes,
 nlohmann::json write_morph_outputs(RunFolder& folder, const std::string& prefix,
                                    const PreparedShape& source, const PreparedShape& target,
                                    const PairMorph& pm, const ResolvedPipeline& pipeline,
-                                   bool figures) {
+                                   bool figures, const FiguresConfig& figure_style) {
   const TriMesh& mesh = source.mesh.mesh;
   const MorphResult& m = pm.morph;
   const std::string a = source.specimen ? source.specimen->id : "source";
@@ -300,12 +332,13 @@ nlohmann::json write_morph_outputs(RunFolder& folder, const std::string& prefix,
   write_file_atomic(folder.file(prefix + "mu.csv"), mu.str());
 
   if (figures) {
-    write_correspondence_figure(source.curve, target.curve, pm.mapping.registration, a + " -> " + b,
-                                folder.file(prefix + "figures/correspondence"));
-    write_morph_sequence_figure(mesh, m, a + " -> " + b + ": FDA-QC morph",
-                                folder.file(prefix + "figures/morph_sequence"));
-    write_growth_maps_figure(mesh, m, a + " -> " + b + ": local area and orientation change",
-                             folder.file(prefix + "figures/growth_maps"));
+    write_correspondence_figure(source.curve, target.curve, pm.mapping.registration, a + " → " + b,
+                                folder.file(prefix + "figures/correspondence"), figure_style,
+                                source.landmarks, target.landmarks);
+    write_morph_sequence_figure(mesh, m, a + " → " + b + ": FDA-QC morph",
+                                folder.file(prefix + "figures/morph_sequence"), 6, figure_style);
+    write_growth_maps_figure(mesh, m, a + " → " + b + ": local area and orientation change",
+                             folder.file(prefix + "figures/growth_maps"), 8, figure_style);
   }
 
   MorphSummary summary;
@@ -397,7 +430,7 @@ void run_morph(const LoadedConfig& loaded, const ResolvedPipeline& pipeline, Run
                                           safe_file_name(a.specimen->id) + "_to_" +
                                           safe_file_name(b.specimen->id) + "/";
     const nlohmann::json summary =
-        write_morph_outputs(folder, prefix, a, b, pm, pipeline, o.figures);
+        write_morph_outputs(folder, prefix, a, b, pm, pipeline, o.figures, c.figures);
     double ratio = 1.0;
     for (const auto& t : pm.morph.transitions) ratio *= t.outline_area_ratio;
     series << k << "," << io::csv_field(a.specimen->id) << "," << io::csv_field(b.specimen->id)
@@ -418,11 +451,11 @@ void run_morph(const LoadedConfig& loaded, const ResolvedPipeline& pipeline, Run
   if (pair) return;
   write_file_atomic(folder.file("series.csv"), series.str());
   if (o.figures) {
-    const std::string name = ids.front() + " -> ... -> " + ids.back();
+    const std::string name = ids.front() + " → … → " + ids.back();
     write_series_sequence_figure(shapes, morphs, name + ": FDA-QC morph of each step",
-                                 folder.file("figures/series_morph"));
+                                 folder.file("figures/series_morph"), c.figures);
     write_series_growth_figure(shapes, morphs, name + ": area and orientation change of each step",
-                               folder.file("figures/series_growth"));
+                               folder.file("figures/series_growth"), c.figures);
   }
 }
 

@@ -12,7 +12,7 @@ void scatter_by_category(Panel& panel, const Points2& xy, const std::vector<int>
                          const std::vector<std::string>& shape_names,
                          const std::vector<std::string>& color_names,
                          const std::string& shape_title, const std::string& color_title,
-                         double marker_size) {
+                         double marker_size, const std::vector<RGBA>& palette) {
   const auto n = static_cast<std::size_t>(xy.rows());
   if (shape_category.size() != n || color_category.size() != n)
     throw InputError("viz: scatter_by_category: " + std::to_string(n) + " points but " +
@@ -25,6 +25,10 @@ void scatter_by_category(Panel& panel, const Points2& xy, const std::vector<int>
     n_shape = std::max(n_shape, shape_category[i] + 1);
     n_color = std::max(n_color, color_category[i] + 1);
   }
+  auto color_of = [&](int c) {
+    return static_cast<std::size_t>(c) < palette.size() ? palette[static_cast<std::size_t>(c)]
+                                                        : category_color(c);
+  };
   auto name = [](const std::vector<std::string>& names, int k) {
     return static_cast<std::size_t>(k) < names.size() ? names[k] : std::to_string(k);
   };
@@ -37,7 +41,7 @@ void scatter_by_category(Panel& panel, const Points2& xy, const std::vector<int>
       if (rows.empty()) continue;
       Points2 p(rows.size(), 2);
       for (std::size_t k = 0; k < rows.size(); ++k) p.row(k) = xy.row(rows[k]);
-      panel.points(p, category_marker_style(s, category_color(c), marker_size));
+      panel.points(p, category_marker_style(s, color_of(c), marker_size));
     }
   panel.add_legend_entry({shape_title, std::nullopt, std::nullopt, true});
   for (int s = 0; s < n_shape; ++s)
@@ -47,7 +51,7 @@ void scatter_by_category(Panel& panel, const Points2& xy, const std::vector<int>
   for (int c = 0; c < n_color; ++c)
     panel.add_legend_entry(
         {name(color_names, c), std::nullopt,
-         MarkerStyle{Marker::Circle, marker_size, category_color(c), colors::white, 0.8}, false});
+         MarkerStyle{Marker::Circle, marker_size, color_of(c), colors::white, 0.8}, false});
   panel.set_legend(LegendPosition::OutsideRight);
 }
 

@@ -112,10 +112,18 @@ Ticks make_ticks(const AxisSpec& a, double lo, double hi, int max_ticks) {
   return t;
 }
 
-void draw_colorbar(const Painter& p, const ColorScale& s, const std::string& label, Rect bar) {
+void draw_colorbar(const Painter& p, const ColorScale& s, const std::string& label, Rect bar,
+                   Extend extend) {
   cairo_t* cr = p.cr();
   const double span = s.vmax - s.vmin;
   if (!(span > 0)) return;
+  // Extend triangles (as matplotlib's extend=): the end colour continues beyond the range.
+  const bool ext_lo = extend == Extend::Min || extend == Extend::Both;
+  const bool ext_hi = extend == Extend::Max || extend == Extend::Both;
+  const double tri = std::min(bar.w * 1.1, 0.15 * bar.h);
+  const Rect full = bar;
+  if (ext_hi) bar.y += tri, bar.h -= tri;
+  if (ext_lo) bar.h -= tri;
   CairoPtr<cairo_pattern_t> grad(cairo_pattern_create_linear(0, bar.bottom(), 0, bar.y));
   constexpr int kStops = 48;
   for (int k = 0; k <= kStops; ++k) {
@@ -126,8 +134,33 @@ void draw_colorbar(const Painter& p, const ColorScale& s, const std::string& lab
   cairo_rectangle(cr, bar.x, bar.y, bar.w, bar.h);
   cairo_set_source(cr, grad.get());
   cairo_fill(cr);
-  cairo_rectangle(cr, bar.x, bar.y, bar.w, bar.h);
+  // Outline of bar plus triangles as one path.
+  cairo_new_path(cr);
+  cairo_move_to(cr, bar.x, bar.y);
+  if (ext_hi) cairo_line_to(cr, bar.x + bar.w / 2, full.y);
+  cairo_line_to(cr, bar.right(), bar.y);
+  cairo_line_to(cr, bar.right(), bar.bottom());
+  if (ext_lo) cairo_line_to(cr, bar.x + bar.w / 2, full.bottom());
+  cairo_line_to(cr, bar.x, bar.bottom());
+  cairo_close_path(cr);
+  auto triangle = [&](double base_y, double tip_y, const RGBA& c) {
+    cairo_move_to(cr, bar.x, base_y);
+    cairo_line_to(cr, bar.right(), base_y);
+    cairo_line_to(cr, bar.x + bar.w / 2, tip_y);
+    cairo_close_path(cr);
+    set_color(cr, c);
+    cairo_fill(cr);
+  };
+  {
+    cairo_path_t* outline = cairo_copy_path(cr);
+    cairo_new_path(cr);
+    if (ext_hi) triangle(bar.y, full.y, colormap(s.map, 1.0));
+    if (ext_lo) triangle(bar.bottom(), full.bottom(), colormap(s.map, 0.0));
+    cairo_append_path(cr, outline);
+    cairo_path_destroy(outline);
+  }
   apply_line(cr, {colors::dark_grey, 0.8});
+  cairo_set_line_join(cr, CAIRO_LINE_JOIN_MITER);
   cairo_stroke(cr);
   const int max_ticks = std::clamp(static_cast<int>(bar.h / 38), 3, 8);
   const double step = nice_tick_step(s.vmin, s.vmax, max_ticks);
@@ -142,10 +175,14 @@ void draw_colorbar(const Painter& p, const ColorScale& s, const std::string& lab
     label_w = std::max(label_w, p.width(txt, p.tick_fs()));
     p.text(txt, bar.right() + ColorbarGeom::kTick + 3, y, 0.0, 0.5, p.tick_fs(), colors::dark_grey);
   }
-  if (!label.empty())
-    // Rotated a quarter turn counter-clockwise (reads bottom to top), its top facing the ticks.
-    p.text(label, bar.right() + ColorbarGeom::kTick + 3 + label_w + 6, bar.y + bar.h / 2, 0.5, 0.0,
-           p.fs(), colors::black, false, -std::numbers::pi / 2);
+  if (!label.empty()) {
+    // Rotated a quarter turn counter-clockwise (reads bottom to top), its top facing the ticks;
+    // a label longer than the bar shrinks to the bar's length (short bars of small figures).
+    const double w = p.width(label, p.fs());
+    const double size = w > full.h ? p.fs() * std::max(0.6, full.h / w) : p.fs();
+    p.text(label, bar.right() + ColorbarGeom::kTick + 3 + label_w + 6, full.y + full.h / 2, 0.5,
+           0.0, size, colors::black, false, -std::numbers::pi / 2);
+  }
 }
 
 void Legend::measure(const Painter& p) {

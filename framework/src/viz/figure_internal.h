@@ -2,7 +2,9 @@
 // Internals of the figure renderer (not part of the API in fdaqc/viz/figure.h). Panels record
 // primitives (figure_panel.cpp); Figure (figure.cpp) lays the grid out (figure_layout.cpp) and
 // replays the primitives (figure_items.cpp) with the drawing helpers of figure_draw.cpp on a
-// Cairo context, the same code for the PNG (image surface) and SVG surfaces.
+// Cairo context, the same code for the PNG (image), PDF and SVG surfaces. Text is the one
+// exception: Cairo's SVG surface would write glyph outlines, so for SVG the Painter records each
+// label (a TextRecord) and figure.cpp writes them as <text> elements (figure_svg.cpp).
 #include <cairo.h>
 #include <algorithm>
 #include <cmath>
@@ -124,6 +126,7 @@ struct PanelData {
   std::vector<LegendEntry> extra_legend;
   std::optional<ColorScale> cbar;
   std::string cbar_label;
+  Extend cbar_extend = Extend::Neither;
   std::vector<detail::Item> items;
   bool heatmap = false;
   int heat_rows = 0, heat_cols = 0;
@@ -152,10 +155,29 @@ void set_color(cairo_t* cr, const RGBA& c);
 // Sets colour, width, dash, round joins and caps of `s` as the stroke of `cr`.
 void apply_line(cairo_t* cr, const LineStyle& s);
 
-/// Text drawing and measuring with the figure's font.
+/// One label as the SVG writer needs it: anchor in page px (device space), rotation, and the
+/// offset of the baseline below the anchor in the text's own (rotated) frame.
+struct TextRecord {
+  std::string text;
+  double x = 0, y = 0;  // anchor, page px
+  double angle = 0;     // radians, clockwise on the page (Cairo's sense)
+  double ha = 0;        // 0 / 0.5 / 1 = start / middle / end at the anchor
+  double dx = 0;        // extra shift along the text for other ha values, px
+  double baseline = 0;  // baseline below the anchor, px
+  double size = 10;     // font size, px
+  bool bold = false;
+  RGBA color = colors::black;
+  RGBA halo = colors::transparent;
+  double halo_width = 0;
+};
+
+/// Text drawing and measuring with the figure's font. With a `record` list (SVG output), text is
+/// recorded there instead of drawn, to become editable <text> elements; otherwise it is drawn
+/// with cairo_show_text, which PDF surfaces keep as real (selectable, editable) text.
 class Painter {
  public:
-  Painter(cairo_t* cr, const FigureOptions& o) : cr_(cr), o_(o) {}
+  Painter(cairo_t* cr, const FigureOptions& o, std::vector<TextRecord>* record = nullptr)
+      : cr_(cr), o_(o), record_(record) {}
   cairo_t* cr() const { return cr_; }
   double fs() const { return o_.font_size; }
   double tick_fs() const { return 0.85 * o_.font_size; }
@@ -177,33 +199,18 @@ class Painter {
   /// labels of one axis share a baseline ("0.1" and "0.2" do not jump).
   void text(const std::string& s, double x, double y, double ha, double va, double size,
             const RGBA& color, bool bold = false, double angle = 0.0,
-            const RGBA& halo = colors::transparent, double halo_width = 0.0) const {
-    if (s.empty()) return;
-    cairo_save(cr_);
-    font(size, bold);
-    cairo_text_extents_t e;
-    cairo_text_extents(cr_, s.c_str(), &e);
-    cairo_translate(cr_, x, y);
-    cairo_rotate(cr_, angle);
-    const double baseline = va <= 0.0 ? 0.74 * size : va >= 1.0 ? -0.22 * size : 0.36 * size;
-    cairo_move_to(cr_, -ha * e.x_advance, baseline);
-    cairo_text_path(cr_, s.c_str());
-    if (halo.a > 0.0 && halo_width > 0.0) {
-      set_color(cr_, halo);
-      cairo_set_line_width(cr_, halo_width);
-      cairo_set_line_join(cr_, CAIRO_LINE_JOIN_ROUND);
-      cairo_set_dash(cr_, nullptr, 0, 0);
-      cairo_stroke_preserve(cr_);
-    }
-    set_color(cr_, color);
-    cairo_fill(cr_);
-    cairo_restore(cr_);
-  }
+            const RGBA& halo = colors::transparent, double halo_width = 0.0) const;
 
  private:
   cairo_t* cr_;
   const FigureOptions& o_;
+  std::vector<TextRecord>* record_;
 };
+
+// The SVG document Cairo wrote (`svg`) with `texts` added as <text> elements in a top layer
+// (after all graphics, in drawing order), in font `family`.
+std::string add_svg_text(const std::string& svg, const std::vector<TextRecord>& texts,
+                         const std::string& family);
 
 // Draws one marker centred at page position (x, y).
 void draw_marker(cairo_t* cr, const MarkerStyle& st, double x, double y);
@@ -227,8 +234,10 @@ struct ColorbarGeom {
   }
 };
 
-// Draws a vertical colour bar in `bar` with its ticks and (rotated) label on the right.
-void draw_colorbar(const Painter& p, const ColorScale& s, const std::string& label, Rect bar);
+// Draws a vertical colour bar in `bar` with its ticks and (rotated) label on the right, and
+// extend triangles (as tall as the bar is wide) beyond the ends `extend` names.
+void draw_colorbar(const Painter& p, const ColorScale& s, const std::string& label, Rect bar,
+                   Extend extend = Extend::Neither);
 
 /// A legend box: its entries, measured size and row height.
 struct Legend {

@@ -265,8 +265,16 @@ PanelLayout layout_panel(const Painter& p, const PanelData& d, Rect cell) {
 
 void draw_panel(const Painter& p, const PanelData& d, const PanelLayout& L) {
   cairo_t* cr = p.cr();
-  if (!d.title.empty())
-    p.text(d.title, L.plot.x + L.plot.w / 2, L.cell.y, 0.5, 0.0, p.fs(), colors::black, true);
+  if (!d.title.empty()) {
+    // A title longer than its cell shrinks to fit (narrow panels of a paper-sized figure), and
+    // stays inside the cell while centred over the plot as far as it can.
+    double size = p.fs();
+    const double room = 0.98 * L.cell.w;
+    double w = p.width(d.title, size, true);
+    if (w > room) size *= room / w, w = room;
+    const double x = std::clamp(L.plot.x + L.plot.w / 2, L.cell.x + w / 2, L.cell.right() - w / 2);
+    p.text(d.title, x, L.cell.y, 0.5, 0.0, size, colors::black, true);
+  }
   const RGBA axis_color = RGBA::hex(0x444444);
   if (d.axes && d.show_grid()) draw_grid(p, L);
   cairo_save(cr);
@@ -283,7 +291,7 @@ void draw_panel(const Painter& p, const PanelData& d, const PanelLayout& L) {
     draw_axis_labels(p, d, L, axis_color, tick);
   }
   if (!L.legend.entries.empty()) L.legend.draw(p, L.legend_x, L.legend_y);
-  if (L.cbar) draw_colorbar(p, *d.cbar, d.cbar_label, *L.cbar);
+  if (L.cbar) draw_colorbar(p, *d.cbar, d.cbar_label, *L.cbar, d.cbar_extend);
 }
 
 }  // namespace fdaqc::viz::detail

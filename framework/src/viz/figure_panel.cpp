@@ -152,8 +152,9 @@ Panel& Panel::add_legend_entry(LegendEntry entry) {
   d_->extra_legend.push_back(std::move(entry));
   return *this;
 }
-Panel& Panel::colorbar(const ColorScale& scale, std::string label) {
+Panel& Panel::colorbar(const ColorScale& scale, std::string label, Extend extend) {
   d_->cbar = scale;
+  d_->cbar_extend = extend;
   d_->cbar_label = std::move(label);
   return *this;
 }

@@ -220,7 +220,7 @@ TEST_CASE("viz: a bad path throws IOError naming the file and leaves nothing beh
   }
   const auto bad_ext = dir.path() / "fig.jpg";
   CHECK_THROWS_WITH(fig.save(bad_ext),
-                    Catch::Contains(bad_ext.string()) && Catch::Contains(".png or .svg"));
+                    Catch::Contains(bad_ext.string()) && Catch::Contains(".png, .svg or .pdf"));
   // A folder in the place of the file: the rename fails, the .tmp is cleaned up.
   std::filesystem::create_directories(dir.path() / "taken.svg" / "x");
   CHECK_THROWS_AS(fig.save(dir.path() / "taken.svg"), fdaqc::IOError);

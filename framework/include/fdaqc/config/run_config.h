@@ -10,6 +10,7 @@
 
 #include "fdaqc/config/fields.h"
 #include "fdaqc/config/plugin_slot.h"
+#include "fdaqc/core/errors.h"
 #include "fdaqc/io/dataset.h"
 
 namespace fdaqc {
@@ -128,6 +129,53 @@ struct MorphTaskOptions {
   }
 };
 
+/// How a run draws its figures (docs/figures.md): page size, PNG resolution, font size, file
+/// formats and colour maps. Only drawing: no number a run writes depends on these.
+struct FiguresConfig {
+  double width = 0;         ///< page width in `unit`; 0 = each figure's default size
+  double height = 0;        ///< page height; 0 = from the width with the figure's own aspect ratio
+  std::string unit = "mm";  ///< mm | in | px (1/96 inch)
+  double dpi = 96;          ///< PNG pixels per inch
+  double font_size = 0;     ///< pt; 0 = default (9.75 pt)
+  std::vector<std::string> formats = {"png", "svg"};  ///< any of png, svg, pdf
+  std::string colormap = "viridis";  ///< magnitudes (|μ|, distances); perceptually uniform
+  std::string diverging = "RdBu_r";  ///< signed fields (Δ_A around 1, log₂ Δ_A, Δ_p)
+  double area_range = 0;      ///< half range of the Δ_A / log₂ Δ_A scale; 0 = 99th percentile
+  double rotation_range = 0;  ///< half range of the Δ_p scale (rad); 0 = 99th percentile
+  int correspondence_lines = 40;  ///< correspondence lines drawn between the boundaries
+  template <class V>
+  void visit(V& v) {
+    v.field("width", width, "figure width in `unit` (0 = each figure's default size)",
+            config::Range{0, 10000});
+    v.field("height", height, "figure height (0 = from the width, keeping the aspect ratio)",
+            config::Range{0, 10000});
+    v.choice("unit", unit, "unit of width and height", {"mm", "in", "px"});
+    v.field("dpi", dpi, "PNG resolution, pixels per inch", config::Range{10, 2400});
+    v.field("font_size", font_size, "font size in pt (0 = default, 9.75 pt)", config::Range{0, 72});
+    v.field("formats", formats, "figure files written: any of png, svg, pdf");
+    v.choice("colormap", colormap, "colour map of magnitudes (|mu|, distances)",
+             {"viridis", "magma", "cividis", "greys"});
+    v.choice("diverging", diverging, "colour map of signed fields (area and orientation change)",
+             {"RdBu_r"});
+    v.field("area_range", area_range,
+            "half range of the area-change colour scale (0 = 99th percentile of the data)",
+            config::Range{0, 1e6});
+    v.field("rotation_range", rotation_range,
+            "half range of the orientation-change scale in rad (0 = 99th percentile)",
+            config::Range{0, 1e6});
+    v.field("correspondence_lines", correspondence_lines,
+            "boundary correspondence lines drawn in correspondence figures",
+            config::Range{1, 100000});
+  }
+  /// Throws ConfigError for an empty or unknown format.
+  void validate() const {
+    if (formats.empty()) throw ConfigError("figures.formats: needs at least one of png, svg, pdf");
+    for (const std::string& f : formats)
+      if (f != "png" && f != "svg" && f != "pdf")
+        throw ConfigError("figures.formats: unknown format '" + f + "' (use png, svg or pdf)");
+  }
+};
+
 struct RunConfig {
   std::string task = "inspect";  ///< inspect | map | morph | analyze
   DatasetConfig dataset;
@@ -135,6 +183,7 @@ struct RunConfig {
   MapTaskOptions map;
   AnalysisOptions analysis;
   MorphTaskOptions morph;
+  FiguresConfig figures;
   config::PluginSlot registrar{"shift_sparse_dp", {}, {}, "registrar"};
   config::PluginSlot mesher{"distmesh", {}, {}, "mesher"};
   config::PluginSlot beltrami_solver{"lbs_cholmod", {}, {}, "beltrami_solver"};
@@ -152,6 +201,7 @@ struct RunConfig {
     v.field("map", map, "options of the map task");
     v.field("analysis", analysis, "options of the analyze task");
     v.field("morph", morph, "options of the morph task");
+    v.field("figures", figures, "how figures are drawn (size, dpi, font, formats, colour maps)");
     v.field("registrar", registrar, "boundary registrar plugin (fdaqc plugins)");
     v.field("mesher", mesher, "mesher plugin");
     v.field("beltrami_solver", beltrami_solver, "Linear Beltrami Solver plugin");

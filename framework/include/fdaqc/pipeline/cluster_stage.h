@@ -35,14 +35,14 @@ struct ClusterStageInput {
 /// Runs the clustering stage into `folder`: matrices/<boundary>.csv, <interior>.csv, their
 /// _normalised versions and d_combined_best_beta.csv; beta_sweep.csv, clusters.csv,
 /// scores.csv, permanova.csv (≥ 2 labels), mds.csv, warnings (warnings.txt), figures when
-/// options.figures. `seed` seeds PERMANOVA; `threads` (≥ 1) workers run the nested
-/// leave-one-out sweeps (the results do not depend on it). Warnings (nearly empty graph,
+/// options.figures (drawn as `figures` says). `seed` seeds PERMANOVA; `threads` (≥ 1) workers run
+/// the nested leave-one-out sweeps (the results do not depend on it). Warnings (nearly empty graph,
 /// non-bijective maps) go to stderr, run.log and warnings.txt. Throws InputError for mismatched
 /// sizes, a bad matrix or analysis.non_bijective = fail with a flagged map; whatever the clusterer
 /// throws.
 void run_cluster_stage(const ClusterStageInput& input, const AnalysisOptions& options,
                        const Clusterer& clusterer, const std::string& clusterer_name, int seed,
-                       RunFolder& folder, int threads = 1);
+                       RunFolder& folder, int threads = 1, const FiguresConfig& figures = {});
 
 /// A warning of a run: "fdaqc: warning: <text>" on stderr, a "warning: <text>" line in
 /// run.log and a line in warnings.txt of the run folder (the run's summary of what to check).

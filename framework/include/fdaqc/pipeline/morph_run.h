@@ -28,14 +28,16 @@ namespace fdaqc {
 /// `max_panels` frames (evenly chosen, first and last always), one scale for all panels.
 void write_morph_sequence_figure(const TriMesh& mesh, const MorphResult& morph,
                                  const std::string& title, const std::filesystem::path& stem,
-                                 int max_panels = 6);
+                                 int max_panels = 6, const FiguresConfig& figures = {});
 
 /// The growth maps (as the paper's temporal figure): one column per transition (up to
 /// `max_columns`, evenly chosen), Δ_A on top and Δ_p below, each drawn on the frame the step
-/// arrives at, with one colour scale and colour bar per row.
+/// arrives at, with one symmetric colour scale per row (figures.area_range / rotation_range, else
+/// the 99th percentile) whose bar, in a column of its own, has extend triangles where values
+/// exceed it; all panels have the same size and world scale.
 void write_growth_maps_figure(const TriMesh& mesh, const MorphResult& morph,
                               const std::string& title, const std::filesystem::path& stem,
-                              int max_columns = 8);
+                              int max_columns = 8, const FiguresConfig& figures = {});
 
 /// Writes every file of one morph (list above) under `prefix` ("" or "pairs/0_a_b/") and
 /// returns the summary that summary.json holds (MorphSummary with its frames and transitions,
@@ -43,7 +45,7 @@ void write_growth_maps_figure(const TriMesh& mesh, const MorphResult& morph,
 nlohmann::json write_morph_outputs(RunFolder& folder, const std::string& prefix,
                                    const PreparedShape& source, const PreparedShape& target,
                                    const PairMorph& morph, const ResolvedPipeline& pipeline,
-                                   bool figures);
+                                   bool figures, const FiguresConfig& figure_style = {});
 
 /// The `morph` task: morph.source → morph.target, or each consecutive pair of morph.series,
 /// specimens taken from dataset.manifest. A series writes each pair under

@@ -4,6 +4,7 @@
 // here matches the same figure made with matplotlib.
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace fdaqc::viz {
 
@@ -51,11 +52,36 @@ enum class Colormap {
   BlueWhiteRed,  ///< diverging (ColorBrewer RdBu reversed: low = blue, centre = white, high = red)
                  ///< for signed fields such as log area change or rotation
   Greys,         ///< black to white, for image underlays
+  Magma,         ///< perceptually uniform, black → purple → yellow (matplotlib's magma)
+  Cividis,       ///< perceptually uniform and colour-vision-deficiency safe, blue → yellow
 };
+
+/// The colour map called `name`: "viridis", "magma", "cividis", "greys" or "RdBu_r" (the
+/// diverging map, low = blue; matplotlib's names). Throws InputError naming the known maps.
+Colormap colormap_by_name(const std::string& name);
+/// The name colormap_by_name accepts for `map`.
+std::string colormap_name(Colormap map);
+/// Every name colormap_by_name accepts.
+std::vector<std::string> colormap_names();
 
 /// Colour of map `map` at t in [0, 1] (clamped). NaN gives mid grey, so a missing value is
 /// visible instead of silently taking an end colour.
 RGBA colormap(Colormap map, double t);
+
+/// Which ends of a colour bar get an extend triangle (values beyond the scale's range exist and
+/// take the end colour), as matplotlib's `extend`.
+enum class Extend { Neither, Min, Max, Both };
+
+/// The Extend that says which of `values` fall below `lo` or above `hi` (NaN ignored).
+template <class Values>
+Extend extend_for(const Values& values, double lo, double hi) {
+  bool below = false, above = false;
+  for (const double v : values) below = below || v < lo, above = above || v > hi;
+  return below && above ? Extend::Both
+         : below        ? Extend::Min
+         : above        ? Extend::Max
+                        : Extend::Neither;
+}
 
 /// A colour map with a value range: value vmin maps to t = 0 and vmax to t = 1.
 struct ColorScale {

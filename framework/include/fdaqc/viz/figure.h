@@ -1,5 +1,5 @@
 #pragma once
-// Figures (PNG and SVG from the same drawing code): a Figure is a grid of Panels; a panel
+// Figures (PNG, SVG and PDF from the same drawing code): a Figure is a grid of Panels; a panel
 // records primitives in world coordinates (y up, docs/method.md §1) and is laid out and drawn only
 // when the figure is saved, so its data bounds can follow its content and one figure can be saved
 // to several formats. Shape panels keep a 1:1 aspect ratio; chart panels (set_axes(true)) get
@@ -9,10 +9,12 @@
 //   viz::Figure fig({.width = 900, .height = 420, .cols = 2, .title = "bee wing 3 → 7"});
 //   fig.panel(0).outline(source.points, {.color = viz::colors::blue});
 //   fig.panel(0).landmarks(landmarks);
-//   fig.save("map.png");   // or "map.svg"; fig.save_png_and_svg("out/map") writes both
+//   fig.save("map.png");   // or "map.svg", "map.pdf"; fig.save_png_and_svg("out/map") writes two
 //
-// Units of sizes (line widths, marker sizes, fonts) are figure pixels; SVG files use the same
-// numbers in CSS px, so both formats look alike.
+// Units of sizes (page, line widths, marker sizes, fonts) are figure pixels, CSS px of 1/96 inch:
+// the SVG uses them as they are, the PDF page is the same physical size (1 px = 0.75 pt) and the
+// PNG has png_scale pixels per figure px (PageSetup turns mm/inches and a DPI into these).
+// Text stays text: real <text> elements in SVG and real (selectable) text in PDF.
 #include <cstdint>
 #include <filesystem>
 #include <memory>
@@ -128,8 +130,9 @@ class Panel {
   Panel& set_legend(LegendPosition position);
   /// Adds a row to the legend (rows from primitives with a legend text come first).
   Panel& add_legend_entry(LegendEntry entry);
-  /// A colour bar at the right of the panel with nice ticks and a (rotated) label.
-  Panel& colorbar(const ColorScale& scale, std::string label = "");
+  /// A colour bar at the right of the panel with nice ticks and a (rotated) label; `extend`
+  /// adds a triangle at the end(s) whose values are beyond the scale (see extend_for).
+  Panel& colorbar(const ColorScale& scale, std::string label = "", Extend extend = Extend::Neither);
 
   // ---- shape primitives ----
   /// A closed polyline (an outline: last point joins the first). Needs ≥ 2 rows.
@@ -194,9 +197,9 @@ class Panel {
 
 /// Page set-up of a figure.
 struct FigureOptions {
-  int width = 800;   ///< px (PNG pixels at png_scale 1; CSS px in SVG)
-  int height = 600;  ///< px
-  int rows = 1;      ///< grid of panels
+  double width = 800;   ///< px of 1/96 inch (PNG pixels at png_scale 1; CSS px in SVG)
+  double height = 600;  ///< px
+  int rows = 1;         ///< grid of panels
   int cols = 1;
   std::string title = "";           ///< figure title, bold, above the grid
   double font_size = 13.0;          ///< px, axis labels and panel titles; ticks use 0.85×
@@ -205,6 +208,22 @@ struct FigureOptions {
   RGBA background = colors::white;  ///< colors::transparent for a transparent PNG
   double png_scale = 1.0;           ///< PNG pixels per figure px (2 for print; SVG unaffected)
   std::string font_family = "DejaVu Sans";
+};
+
+/// A physical page: size in mm, inches or px, PNG resolution and font size, e.g. from a run's
+/// `figures:` config. apply() turns a figure's default options into options of this size.
+struct PageSetup {
+  double width = 0;         ///< in `unit`; 0 = the figure's own default width
+  double height = 0;        ///< in `unit`; 0 = the default height scaled like the width
+  std::string unit = "mm";  ///< "mm", "in" or "px" (1/96 inch)
+  double dpi = 96;          ///< PNG pixels per inch (96 = one PNG pixel per figure px)
+  double font_size = 0;     ///< pt (1/72 inch); 0 = the figure's default font size
+
+  /// `defaults` with this page's size, PNG scale (dpi / 96) and font size. Throws InputError for
+  /// an unknown unit or a negative or non-finite value.
+  FigureOptions apply(FigureOptions defaults) const;
+  /// Figure px per `unit` (96 per inch); throws InputError for an unknown unit.
+  static double px_per_unit(const std::string& unit);
 };
 
 /// A figure: a rows × cols grid of panels, saved as PNG or SVG.
@@ -225,15 +244,24 @@ class Figure {
   /// sequence or a before/after pair is drawn at one scale. Fixed ranges are overwritten.
   void share_bounds();
   /// A colour bar for the whole figure, right of the grid (e.g. one key for a morph sequence).
-  void colorbar(const ColorScale& scale, std::string label = "");
+  void colorbar(const ColorScale& scale, std::string label = "", Extend extend = Extend::Neither);
+  /// A colour bar for grid row `row`, in a column of its own right of the grid, so every panel
+  /// keeps the same size (e.g. one scale per row of growth maps). Throws InputError for a row
+  /// outside the grid.
+  void row_colorbar(int row, const ColorScale& scale, std::string label = "",
+                    Extend extend = Extend::Neither);
 
-  /// Writes the figure; the format follows the extension (.png or .svg, any case). Writes to
-  /// `path` + ".tmp" and renames, so a killed run never leaves a truncated figure. Throws
+  /// Writes the figure; the format follows the extension (.png, .svg or .pdf, any case). Writes
+  /// to `path` + ".tmp" and renames, so a killed run never leaves a truncated figure. Throws
   /// IOError naming the file if the extension is unknown, the folder does not exist or the
   /// file cannot be written; no .tmp file is left behind.
   void save(const std::filesystem::path& path) const;
   /// save(stem + ".png") and save(stem + ".svg").
   void save_png_and_svg(const std::filesystem::path& stem) const;
+  /// save(stem + "." + f) for each f of `formats` ("png", "svg", "pdf"). Throws IOError for an
+  /// unknown format (before writing anything).
+  void save_formats(const std::filesystem::path& stem,
+                    const std::vector<std::string>& formats) const;
 
   /// Where a world point of panel `index` lands on the page (figure px, y down), with the
   /// layout save() would use. For tests and for callers aligning annotations.
@@ -247,12 +275,15 @@ class Figure {
 /// MDS-style scatter: marker shape codes `shape_category[i]`, colour codes `color_category[i]`
 /// (e.g. shape = true label, colour = found cluster). Adds a two-group legend (headers
 /// `shape_title` and `color_title`) whose names come from the name lists, or "0", "1", ... when a
-/// list is empty. Throws InputError for size mismatches or negative categories.
+/// list is empty. Colour category c is drawn in palette[c] when given, else category_color(c)
+/// (e.g. one grey for all singleton clusters). Throws InputError for size mismatches or negative
+/// categories.
 void scatter_by_category(Panel& panel, const Points2& xy, const std::vector<int>& shape_category,
                          const std::vector<int>& color_category,
                          const std::vector<std::string>& shape_names = {},
                          const std::vector<std::string>& color_names = {},
                          const std::string& shape_title = "label",
-                         const std::string& color_title = "cluster", double marker_size = 9.0);
+                         const std::string& color_title = "cluster", double marker_size = 9.0,
+                         const std::vector<RGBA>& palette = {});
 
 }  // namespace fdaqc::viz
