@@ -109,12 +109,13 @@ void write_beta_figure(const analysis::BetaSweepResult& sweep, const std::string
   const double lo = std::min({0.0, ari.minCoeff(), sil.minCoeff()}) - 0.02;
   // Headroom above the scores (all ≤ 1) for the β* and β_sil labels, so no curve runs under
   // them; ticks stop at 1.
-  const double top = 1.0 + 0.12 * (1.0 - lo);
+  const double top = 1.0 + 0.2 * (1.0 - lo);
   p.set_y_label("score").set_x_range(0, 1).set_y_range(lo, top);
   std::vector<double> yt;
+  std::vector<std::string> yl;
   for (double v : {-1.0, -0.8, -0.6, -0.4, -0.2, 0.0, 0.2, 0.4, 0.6, 0.8, 1.0})
-    if (v >= lo) yt.push_back(v);
-  p.set_y_ticks(yt);
+    if (v >= lo) yt.push_back(v), yl.push_back(v == 0.0 ? "0" : format_fixed(v, 1));
+  p.set_y_ticks(yt, yl);
   p.line(beta, ari, {.color = viz::category_color(0), .width = 2.0}, "ARI");
   p.line(beta, nmi, {.color = viz::category_color(1), .width = 2.0}, "NMI");
   p.line(beta, pur, {.color = viz::category_color(2), .width = 2.0}, "purity");
@@ -128,12 +129,12 @@ void write_beta_figure(const analysis::BetaSweepResult& sweep, const std::string
            {.color = color, .bold = true});
   };
   p.vline(sweep.best_beta, {.color = viz::colors::dark_grey, .dash = {5, 3}});
-  label_at(sweep.best_beta, 0.72, "β* = " + format_fixed(sweep.best_beta, 2),
+  label_at(sweep.best_beta, 0.75, "β* = " + format_fixed(sweep.best_beta, 2),
            viz::colors::dark_grey);
   const double bs = sweep.rows[static_cast<size_t>(sweep.best_silhouette)].beta;
   if (bs != sweep.best_beta) {
     p.vline(bs, {.color = viz::category_color(4), .dash = {2, 2}});
-    label_at(bs, 0.3, "β_sil = " + format_fixed(bs, 2), viz::category_color(4));
+    label_at(bs, 0.38, "β_sil = " + format_fixed(bs, 2), viz::category_color(4));
   }
   p.set_legend(viz::LegendPosition::OutsideRight);
   save_figure(fig, stem, figures);

@@ -118,7 +118,13 @@ void write_correspondence_figure(const SrvfCurve& source, const SrvfCurve& targe
   const int n = static_cast<int>(s.rows());
   const int lines = std::clamp(figures.correspondence_lines, 1, n);
   const viz::ColorScale param{sequential_map(figures), 0.0, 1.0};
-  const double w0 = stack ? 1000 : 1100, h0 = stack ? 760 : 560;
+  // The canvas follows the pair's extent (equal axes), plus room for titles, legend and bar.
+  const double bw = std::max(s.col(0).maxCoeff(), t.col(0).maxCoeff()) -
+                    std::min(s.col(0).minCoeff(), t.col(0).minCoeff());
+  const double bh = std::max(s.col(1).maxCoeff(), t.col(1).maxCoeff()) -
+                    std::min(s.col(1).minCoeff(), t.col(1).minCoeff());
+  const double h0 = stack ? 760.0 : std::clamp(900.0 * bh / bw + 110.0, 380.0, 900.0);
+  const double w0 = stack ? std::clamp(650.0 * bw / bh + 200.0, 560.0, 1400.0) : 1100.0;
   viz::Figure fig(figure_options(figures, {.width = w0, .height = h0, .title = title}));
   viz::Panel& p = fig.panel(0);
   // Which shape is which goes in the legend, not on the shapes (landmark numbers live there).
@@ -157,8 +163,22 @@ void write_map_figure(const TriMesh& source_mesh, const MapResult& map,
                       const ClosedCurve& target_outline, const Points2& source_landmarks,
                       const Points2& target_landmarks, const std::string& title,
                       const std::filesystem::path& stem, const FiguresConfig& figures) {
+  // Height from the shapes' aspect ratio (three equal-aspect panels of ~450 px), so elongated
+  // shapes such as wings do not leave the canvas half empty.
+  double aspect = 1.0;
+  {
+    const Points2& v = map.mapped;
+    const double w =
+        std::max(source_mesh.vertices.col(0).maxCoeff() - source_mesh.vertices.col(0).minCoeff(),
+                 v.col(0).maxCoeff() - v.col(0).minCoeff());
+    const double h =
+        std::max(source_mesh.vertices.col(1).maxCoeff() - source_mesh.vertices.col(1).minCoeff(),
+                 v.col(1).maxCoeff() - v.col(1).minCoeff());
+    if (w > 0 && h > 0) aspect = h / w;
+  }
+  const double height = std::clamp(450.0 * aspect + 120.0, 320.0, 700.0);
   viz::Figure fig(
-      figure_options(figures, {.width = 1500, .height = 560, .cols = 3, .title = title}));
+      figure_options(figures, {.width = 1500, .height = height, .cols = 3, .title = title}));
   TriMesh image = source_mesh;
   image.vertices = map.mapped;
   viz::Panel& a = fig.panel(0);
@@ -176,9 +196,9 @@ void write_map_figure(const TriMesh& source_mesh, const MapResult& map,
   Eigen::VectorXd abs_mu = map.mu.cwiseAbs();
   for (Eigen::Index f = 0; f < abs_mu.size(); ++f)
     if (!std::isfinite(abs_mu(f))) abs_mu(f) = 1.0;
-  c.set_title("|μ| (mean " + format_fixed(map.mean_abs_mu, 3) + ", max " +
-              format_fixed(map.max_abs_mu, 3) + ", flipped " + std::to_string(map.flipped_faces) +
-              ")");
+  c.set_title("|μ|: mean " + format_fixed(map.mean_abs_mu, 3) + ", max " +
+              format_fixed(map.max_abs_mu, 3) + ", " + std::to_string(map.flipped_faces) +
+              " flipped");
   const double vmax = std::max(1e-6, std::min(1.0, abs_mu.maxCoeff()));
   const viz::ColorScale scale{sequential_map(figures), 0.0, vmax};
   c.mesh(image, abs_mu, scale, {.color = viz::RGBA::hex(0x222222, 0.15), .width = 0.2});

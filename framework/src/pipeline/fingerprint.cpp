@@ -178,7 +178,8 @@ RunFingerprint make_run_fingerprint(const YAML::Node& resolved,
   f.config = yaml_to_json(resolved);
   if (f.config.is_object()) {
     // Keys that change how fast pairs are computed or what is done after them, never a pair.
-    for (const char* key : {"threads", "task", "analysis", "clusterer", "inspect", "map", "morph"})
+    for (const char* key :
+         {"threads", "task", "analysis", "clusterer", "inspect", "map", "morph", "figures"})
       f.config.erase(key);
     // The dataset is compared by content (ids and hashes), not by where its manifest lies.
     if (f.config.contains("dataset") && f.config["dataset"].is_object())

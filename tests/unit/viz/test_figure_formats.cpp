@@ -150,8 +150,9 @@ TEST_CASE("figures: a 180 mm page at 300 DPI in PNG, SVG (real text) and PDF", "
   CHECK(std::stod(m[2]) == Approx(120 / 25.4 * 72).margin(0.01));
   if (have("pdfinfo") && have("pdftotext")) {
     const std::string info = run("pdfinfo '" + (dir.path() / "all.pdf").string() + "'");
-    CHECK(info.find("Pages:          1") != std::string::npos);
-    CHECK(info.find("Title:          all types & <more>") != std::string::npos);
+    CHECK(std::regex_search(info, std::regex(R"(Pages:\s+1\n)")));
+    CHECK(std::regex_search(info, std::regex(R"(Title:\s+all types & <more>\n)")));
+    CHECK(std::regex_search(info, std::regex(R"(Page size:\s+510.2\d* x 340.1\d* pts)")));
     const std::string text = run("pdftotext '" + (dir.path() / "all.pdf").string() + "' -");
     CHECK(text.find("all types & <more>") != std::string::npos);  // real text, not paths
     CHECK(text.find("ARI") != std::string::npos);
@@ -313,7 +314,7 @@ TEST_CASE("figures: correspondence, map and growth figures in every format", "[v
                           dir.path() / "map", cfg);
   const std::string map_svg = slurp(dir.path() / "map.svg");
   CHECK(map_svg.find(">|μ|</text>") != std::string::npos);
-  CHECK(map_svg.find("mean 0.112") != std::string::npos);
+  CHECK(map_svg.find(">|μ|: mean 0.112, max 0.112, 0 flipped</text>") != std::string::npos);
 
   fdaqc::MorphResult morph;
   for (int k = 0; k < 2; ++k) {
