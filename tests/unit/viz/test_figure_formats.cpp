@@ -15,6 +15,7 @@
 #include <sstream>
 
 #include "../../test_support.h"
+#include "fdaqc/config/run_config.h"
 #include "fdaqc/core/errors.h"
 #include "fdaqc/curve/srvf.h"
 #include "fdaqc/morph/morph.h"
@@ -340,4 +341,29 @@ TEST_CASE("figures: correspondence, map and growth figures in every format", "[v
   CHECK(g.find("dA") == std::string::npos);  // no ASCII stand-ins for Δ_A, Δ_p
   CHECK(g.find("dp ") == std::string::npos);
   CHECK(slurp(dir.path() / "growth.pdf").rfind("%PDF-", 0) == 0);
+}
+
+TEST_CASE("figures: the figures config section is read strictly", "[viz][figures][config]") {
+  const fdaqc::LoadedConfig ok = fdaqc::parse_run_config(
+      "figures: {width: 180, unit: mm, dpi: 300, font_size: 8, formats: [png, pdf],\n"
+      "          colormap: magma, area_range: 0.5}\n",
+      "fig.yaml", ".", {});
+  const fdaqc::FiguresConfig& f = ok.config.figures;
+  CHECK(f.width == 180);
+  CHECK(f.dpi == 300);
+  CHECK(f.formats == std::vector<std::string>{"png", "pdf"});
+  CHECK(f.colormap == "magma");
+  CHECK(f.area_range == 0.5);
+  CHECK(f.correspondence_lines == 40);  // default kept
+  CHECK_THROWS_WITH(fdaqc::parse_run_config("figures: {formats: [eps]}\n", "fig.yaml", ".", {}),
+                    Catch::Contains("fig.yaml") && Catch::Contains("'eps'"));
+  CHECK_THROWS_WITH(fdaqc::parse_run_config("figures: {formats: []}\n", "fig.yaml", ".", {}),
+                    Catch::Contains("figures.formats"));
+  CHECK_THROWS_WITH(fdaqc::parse_run_config("figures:\n  unit: cm\n", "fig.yaml", ".", {}),
+                    Catch::Contains("fig.yaml:2") && Catch::Contains("'cm'"));
+  CHECK_THROWS_AS(fdaqc::parse_run_config("figures: {dpi: 5}\n", "fig.yaml", ".", {}),
+                  fdaqc::ConfigError);
+  // Every colour map the config offers is one viz knows.
+  for (const char* name : {"viridis", "magma", "cividis", "greys", "RdBu_r"})
+    CHECK_NOTHROW(viz::colormap_by_name(name));
 }
