@@ -59,3 +59,38 @@ endif()
 if(FDAQC_BUILD_FUZZERS)
   add_subdirectory(tests/fuzz)
 endif()
+# The Python package fdaqc (python/; docs/python.md) and the install rules with the CMake and
+# pkg-config packages (cmake/FdaqcInstall.cmake).
+# A sanitized module could not be imported by an uninstrumented python3, so the ASan build
+# leaves it out (and its pytest suite, and the consumer test, which links the sanitized
+# libraries): both run in the Release pass.
+if(FDAQC_SANITIZE OR FDAQC_BUILD_FUZZERS)
+  set(fdaqc_python_default OFF)
+else()
+  set(fdaqc_python_default ON)
+endif()
+option(FDAQC_BUILD_PYTHON "Build the Python module fdaqc (needs pybind11-dev, python3-dev)"
+       ${fdaqc_python_default})
+set(FDAQC_HAVE_PYTHON OFF)
+if(FDAQC_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
+include(FdaqcInstall)
+if(FDAQC_BUILD_TESTS AND NOT FDAQC_SANITIZE AND NOT FDAQC_BUILD_FUZZERS)
+  # tests/python: the pytest suite of the module, against the build tree's package.
+  if(FDAQC_HAVE_PYTHON)
+    add_test(NAME python_module
+      COMMAND ${FDAQC_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider
+              ${PROJECT_SOURCE_DIR}/tests/python
+      WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+    set_tests_properties(python_module PROPERTIES TIMEOUT 300 ENVIRONMENT
+      "PYTHONPATH=${CMAKE_BINARY_DIR}/python;FDAQC_CLI=$<TARGET_FILE:fdaqc>;PYTHONDONTWRITEBYTECODE=1")
+  endif()
+  # tests/consumer: a project built against this build installed into a fresh prefix.
+  find_program(FDAQC_CCACHE ccache)
+  add_test(NAME install_consumer
+    COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+            -DWORK=${CMAKE_BINARY_DIR}/consumer "-DLAUNCHER=$<$<BOOL:${FDAQC_CCACHE}>:${FDAQC_CCACHE}>"
+            -P ${PROJECT_SOURCE_DIR}/tests/consumer/run.cmake)
+  set_tests_properties(install_consumer PROPERTIES TIMEOUT 900)
+endif()

@@ -20,6 +20,7 @@
 
 set_property(GLOBAL PROPERTY FDAQC_MODULE_GRAPH "")
 set_property(GLOBAL PROPERTY FDAQC_MODULES "")
+set_property(GLOBAL PROPERTY FDAQC_EXPORTED_TARGETS "")
 
 function(_fdaqc_graph_line line)
   set_property(GLOBAL APPEND PROPERTY FDAQC_MODULE_GRAPH "${line}")
@@ -65,15 +66,23 @@ function(fdaqc_add_module name)
                           "no PRIVATE dependencies")
     endif()
     add_library(${target} INTERFACE)
-    target_include_directories(${target} INTERFACE ${include_dir})
+    target_include_directories(${target} INTERFACE $<BUILD_INTERFACE:${include_dir}>
+                                                   $<INSTALL_INTERFACE:include>)
     set(kind INTERFACE)
   else()
     list(TRANSFORM M_SOURCES PREPEND ${src_dir}/)
     add_library(${target} STATIC ${M_SOURCES})
-    target_include_directories(${target} PUBLIC ${include_dir})
+    target_include_directories(${target} PUBLIC $<BUILD_INTERFACE:${include_dir}>
+                                                $<INSTALL_INTERFACE:include>)
+    # Position-independent, so the libraries also link into shared objects: the Python module
+    # (python/) and consumers of the installed package that build shared libraries.
+    set_target_properties(${target} PROPERTIES POSITION_INDEPENDENT_CODE ON)
     set(kind STATIC)
   endif()
   add_library(fdaqc::${name} ALIAS ${target})
+  # Installed as fdaqc::<name> (cmake/fdaqcConfig.cmake.in).
+  set_target_properties(${target} PROPERTIES EXPORT_NAME ${name})
+  set_property(GLOBAL APPEND PROPERTY FDAQC_EXPORTED_TARGETS ${target})
   _fdaqc_graph_line("unit ${name} module")
   _fdaqc_link(${name} ${target} PUBLIC ${kind} ${M_PUBLIC})
   _fdaqc_link(${name} ${target} PRIVATE ${kind} ${M_PRIVATE})
@@ -103,7 +112,13 @@ function(fdaqc_add_plugin_target target)
   endforeach()
   set(P_SOURCES ${sources})
   add_library(${target} STATIC ${P_SOURCES})
-  target_include_directories(${target} PUBLIC ${PROJECT_SOURCE_DIR})
+  # Plugin headers are included as "plugins/..."; installed under include/fdaqc/plugins/.
+  target_include_directories(${target} PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+                                              $<INSTALL_INTERFACE:include/fdaqc>)
+  string(REGEX REPLACE "^fdaqc_" "" export_name ${target})
+  set_target_properties(${target} PROPERTIES POSITION_INDEPENDENT_CODE ON
+                                             EXPORT_NAME ${export_name})
+  set_property(GLOBAL APPEND PROPERTY FDAQC_EXPORTED_TARGETS ${target})
   _fdaqc_graph_line("unit ${target} plugin")
   _fdaqc_link(${target} ${target} PUBLIC STATIC ${P_PUBLIC})
   _fdaqc_link(${target} ${target} PRIVATE STATIC ${P_PRIVATE})

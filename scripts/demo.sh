@@ -8,5 +8,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
 bash scripts/build.sh release
+# `fdaqc` on the PATH and `import fdaqc` for python3 (prefix /usr/local; FDAQC_PREFIX=DIR).
+bash scripts/install.sh
 build/release/experiments/fdaqc run configs/experiments/bee_wings_analysis.yaml --threads 2 --out runs/demo
 echo "fdaqc demo: results in $(pwd)/runs/demo"

@@ -2,6 +2,7 @@
 # plugin of a family through the same checks, e2e tests run the CLI on shipped data.
 file(GLOB_RECURSE FDAQC_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 list(FILTER FDAQC_TEST_SOURCES EXCLUDE REGEX "/tests/fuzz/")  # own targets (tests/fuzz)
+list(FILTER FDAQC_TEST_SOURCES EXCLUDE REGEX "/tests/consumer/")  # a project of its own
 add_executable(fdaqc_tests ${FDAQC_TEST_SOURCES})
 target_include_directories(fdaqc_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 # cairo: the viz tests read back the PNGs they draw.

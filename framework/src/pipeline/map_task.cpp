@@ -56,19 +56,21 @@ MapTaskSummary run_map_task(const LoadedConfig& loaded, const ResolvedPipeline& 
   return map_specimens(loaded, pipeline, a, b, folder);
 }
 
-MapTaskSummary map_specimens(const LoadedConfig& loaded, const ResolvedPipeline& pipeline,
-                             const Specimen& a, const Specimen& b, RunFolder& folder) {
+MapComputation compute_map(const LoadedConfig& loaded, const ResolvedPipeline& pipeline,
+                           const Specimen& a, const Specimen& b) {
   const RunConfig& c = loaded.config;
-  const PreparedShape sa =
-      prepare_shape(a, c.dataset.n_samples, *pipeline.mesher, c.dataset.use_landmarks);
-  const PreparedShape sb =
-      prepare_shape(b, c.dataset.n_samples, *pipeline.mesher, c.dataset.use_landmarks);
+  MapComputation out;
+  out.source = prepare_shape(a, c.dataset.n_samples, *pipeline.mesher, c.dataset.use_landmarks);
+  out.target = prepare_shape(b, c.dataset.n_samples, *pipeline.mesher, c.dataset.use_landmarks);
+  const PreparedShape& sa = out.source;
+  const PreparedShape& sb = out.target;
   auto start = std::chrono::steady_clock::now();
   LbsSystems systems = make_lbs_systems(sa, *pipeline.beltrami_solver);
   const double prepare_ms = ms_since(start);
-  const PairMapping m = map_pair(sa, sb, *pipeline.registrar, *pipeline.overlap_corrector, systems);
+  out.mapping = map_pair(sa, sb, *pipeline.registrar, *pipeline.overlap_corrector, systems);
+  const PairMapping& m = out.mapping;
 
-  MapTaskSummary s;
+  MapTaskSummary& s = out.summary;
   s.source = a.id;
   s.target = b.id;
   const PairOutcome outcome{*sa.specimen, *sb.specimen, sa.mesh.mesh, m.registration, m.map};
@@ -94,6 +96,25 @@ MapTaskSummary map_specimens(const LoadedConfig& loaded, const ResolvedPipeline&
   s.registration_ms = m.timings.registration_ms;
   s.lbs_prepare_ms = prepare_ms;
   s.map_ms = m.timings.map_ms;
+  return out;
+}
+
+MapTaskSummary map_specimens(const LoadedConfig& loaded, const ResolvedPipeline& pipeline,
+                             const Specimen& a, const Specimen& b, RunFolder& folder) {
+  const MapComputation computed = compute_map(loaded, pipeline, a, b);
+  write_map_outputs(loaded, computed, folder);
+  return computed.summary;
+}
+
+void write_map_outputs(const LoadedConfig& loaded, const MapComputation& computed,
+                       RunFolder& folder) {
+  const RunConfig& c = loaded.config;
+  const Specimen& a = *computed.source.specimen;
+  const Specimen& b = *computed.target.specimen;
+  const PreparedShape& sa = computed.source;
+  const PreparedShape& sb = computed.target;
+  const PairMapping& m = computed.mapping;
+  const MapTaskSummary& s = computed.summary;
 
   const Eigen::VectorXd abs_mu = m.map.mu.cwiseAbs();
   if (c.map.meshes) {
@@ -144,7 +165,6 @@ MapTaskSummary map_specimens(const LoadedConfig& loaded, const ResolvedPipeline&
              num(s.metric("d_qc")) + ", flipped faces " + std::to_string(s.flipped_faces) + " (" +
              s.branch + "), " + std::to_string(s.iterations) + " iterations, " +
              std::to_string(s.n_vertices) + " vertices");
-  return s;
 }
 
 }  // namespace fdaqc

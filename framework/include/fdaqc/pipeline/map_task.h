@@ -7,6 +7,7 @@
 #include "fdaqc/config/run_config.h"
 #include "fdaqc/core/record.h"
 #include "fdaqc/core/specimen.h"
+#include "fdaqc/pipeline/map_pair.h"
 #include "fdaqc/pipeline/resolve.h"
 #include "fdaqc/pipeline/run_folder.h"
 
@@ -93,11 +94,32 @@ std::string resolve_specimen_reference(const LoadedConfig& loaded, const std::st
 MapTaskSummary run_map_task(const LoadedConfig& loaded, const ResolvedPipeline& pipeline,
                             RunFolder& folder);
 
+/// One map computed in memory: the summary record and everything the map task's files are written
+/// from. `source.specimen` and `target.specimen` point at the specimens given to compute_map().
+struct MapComputation {
+  PreparedShape source;
+  PreparedShape target;
+  PairMapping mapping;
+  MapTaskSummary summary;
+};
+
+/// The map of loaded specimens a → b with the plugins and dataset options of `loaded`, nothing
+/// written (the bindings' `map`, and map_specimens below). `a` and `b` must outlive the result.
+/// Throws InputError naming the specimen for bad input.
+MapComputation compute_map(const LoadedConfig& loaded, const ResolvedPipeline& pipeline,
+                           const Specimen& a, const Specimen& b);
+
 /// The map of loaded specimens a → b with the plugins and dataset options of `loaded`, written
 /// into `folder` as the map task writes it (summary.json, mu.csv, correspondence.csv,
 /// corrector_log.csv, and meshes and figures unless map.meshes / map.figures are off); used by
 /// run_map_task and `fdaqc map`. Throws InputError naming the specimen for bad input.
 MapTaskSummary map_specimens(const LoadedConfig& loaded, const ResolvedPipeline& pipeline,
                              const Specimen& a, const Specimen& b, RunFolder& folder);
+
+/// Writes the files of a computed map into `folder`, as map_specimens() does (summary.json, mu.csv,
+/// correspondence.csv, corrector_log.csv, meshes and figures as `loaded` says). Throws IOError if a
+/// file cannot be written.
+void write_map_outputs(const LoadedConfig& loaded, const MapComputation& computed,
+                       RunFolder& folder);
 
 }  // namespace fdaqc
