@@ -43,11 +43,11 @@ install(FILES ${CMAKE_BINARY_DIR}/fdaqcConfig.cmake ${CMAKE_BINARY_DIR}/fdaqcCon
         DESTINATION ${FDAQC_CMAKE_DIR} COMPONENT Development)
 
 # pkg-config: the static libraries in link order (plugins first, then the modules from the top
-# of the graph down), the libraries with a .pc file as Requires, the others by name.
-set(FDAQC_PC_LIBS "")
+# of the graph down), then what they link: the libraries with a .pc file as Requires (public,
+# since a static library needs them at the consumer's link), the others by path or name.
+set(FDAQC_PC_LIBS " -lfdaqc_plugins")  # register_builtin.cpp, which names every plugin
 foreach(target IN LISTS FDAQC_EXPORTED)
-  get_target_property(type ${target} TYPE)
-  if(type STREQUAL "STATIC_LIBRARY" AND target MATCHES "^fdaqc_plugin")
+  if(target MATCHES "^fdaqc_plugin_")
     string(APPEND FDAQC_PC_LIBS " -l${target}")
   endif()
 endforeach()
@@ -69,6 +69,13 @@ endif()
 # CGAL is header-only; its number types use GMP and MPFR.
 string(APPEND FDAQC_PC_PRIVATE_LIBS " -lgmp -lmpfr -pthread")
 set(FDAQC_PC_CFLAGS "-I\${includedir} -I\${includedir}/fdaqc -I${CHOLMOD_INCLUDE_DIR} -I${OPENCV_INCLUDE_DIR}")
+# The prefix relative to the .pc file, so the file stays right for any `cmake --install --prefix`.
+string(REGEX MATCHALL "[^/]+" FDAQC_PC_PARTS "${CMAKE_INSTALL_LIBDIR}/pkgconfig")
+set(FDAQC_PC_UP "")
+foreach(part IN LISTS FDAQC_PC_PARTS)
+  string(APPEND FDAQC_PC_UP "../")
+endforeach()
+string(REGEX REPLACE "/$" "" FDAQC_PC_UP "${FDAQC_PC_UP}")
 configure_file(${PROJECT_SOURCE_DIR}/cmake/fdaqc.pc.in ${CMAKE_BINARY_DIR}/fdaqc.pc @ONLY)
 install(FILES ${CMAKE_BINARY_DIR}/fdaqc.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig
         COMPONENT Development)

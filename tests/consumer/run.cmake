@@ -23,8 +23,8 @@ foreach(component Development Runtime)
 endforeach()
 run(${prefix}/bin/fdaqc --help)
 
-set(source ${SOURCE_DIR}/data/kew_leaves/manifest.csv#Acer_Palmatum_27)
-set(target ${SOURCE_DIR}/data/kew_leaves/manifest.csv#Acer_Palmatum_118)
+set(source "${SOURCE_DIR}/data/kew_leaves/manifest.csv#Acer_Palmatum_27")
+set(target "${SOURCE_DIR}/data/kew_leaves/manifest.csv#Acer_Palmatum_118")
 set(launcher "")
 if(LAUNCHER)
   set(launcher -DCMAKE_CXX_COMPILER_LAUNCHER=${LAUNCHER})
@@ -36,10 +36,10 @@ run(${CMAKE_COMMAND} -S ${SOURCE_DIR}/tests/consumer -B ${WORK}/cmake-build -G N
 run(${CMAKE_COMMAND} --build ${WORK}/cmake-build)
 run(${WORK}/cmake-build/fdaqc_consumer ${source} ${target})
 
-# 2. pkg-config: `c++ main.cpp $(pkg-config --cflags --libs --static fdaqc)`.
+# 2. pkg-config: `c++ main.cpp $(pkg-config --cflags --libs fdaqc)`.
 find_program(PKG_CONFIG pkg-config REQUIRED)
 set(ENV{PKG_CONFIG_PATH} ${prefix}/lib/pkgconfig)
-execute_process(COMMAND ${PKG_CONFIG} --cflags --libs --static fdaqc OUTPUT_VARIABLE flags
+execute_process(COMMAND ${PKG_CONFIG} --cflags --libs fdaqc OUTPUT_VARIABLE flags
                 RESULT_VARIABLE rc OUTPUT_STRIP_TRAILING_WHITESPACE)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "install_consumer: pkg-config --cflags --libs fdaqc failed")
