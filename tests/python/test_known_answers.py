@@ -70,3 +70,27 @@ def test_concurrent_calls_give_the_sequential_results(pair):
     for t in threads:
         t.join()
     assert got == sequential
+
+
+def test_long_calls_release_the_gil(pair):
+    """A Python thread keeps running while a map is computed: with the GIL held it could not
+    take a single step until the call returned."""
+    import time
+    beats = []
+    stop = threading.Event()
+
+    def heartbeat():
+        while not stop.is_set():
+            beats.append(time.perf_counter())
+            time.sleep(0.001)
+
+    t = threading.Thread(target=heartbeat)
+    t.start()
+    time.sleep(0.01)
+    start = time.perf_counter()
+    fdaqc.map(*pair, map={"figures": False})
+    end = time.perf_counter()
+    stop.set()
+    t.join()
+    during = [b for b in beats if start < b < end]
+    assert len(during) >= 5, "%d heartbeats in a %.2f s call" % (len(during), end - start)
