@@ -10,6 +10,12 @@ import subprocess
 
 import pytest
 
+try:
+    import fdaqc  # noqa: F401
+except ImportError as e:
+    raise ImportError("the Python module fdaqc is not built or not on PYTHONPATH (build the "
+                      "target fdaqc_python; ctest sets PYTHONPATH=build/<kind>/python): %s" % e)
+
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 KEW = os.path.join(ROOT, "data", "kew_leaves", "manifest.csv")
 SOURCE = KEW + "#Acer_Palmatum_27"
