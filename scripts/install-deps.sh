@@ -8,6 +8,7 @@ packages=(
   libcgal-dev libopencv-imgproc-dev libopencv-imgcodecs-dev libpng-dev
   libcairo2-dev fonts-dejavu-core libcli11-dev nlohmann-json3-dev libfftw3-dev
   poppler-utils
+  pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib
 )
 missing=()
 for p in "${packages[@]}"; do
