@@ -2,7 +2,8 @@
 // pairs (half within-class) from data/fdasrsf_mpeg7_curves, scored against full_dp.
 // Usage: fdaqc_bench registration [--pairs P] [--sizes 200,400] [--skip-dp] [--skip-pairs]
 //        [--only NAME[,NAME...] [--params '{key: value}']] [--ref-params '{key: value}']
-//        [--repeat R]   (--params applies when --only names one registrar)
+//        [--repeat R] [--start-point]  (--params applies when --only names one registrar;
+//        --start-point adds the before/after tables of the continuous start point)
 // full_dp (with --ref-params if given) always runs first: it is the reference. --repeat R
 // times each pair R times and keeps the minimum (less disturbed on a shared machine).
 // Run it on one core (taskset -c 0) for the figures in docs/benchmarks.md.
@@ -17,7 +18,10 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Geometry>
+
 #include "fdaqc/curve/dp.h"
+#include "fdaqc/curve/resample.h"
 #include "fdaqc/curve/srvf.h"
 #include "plugins/register_builtin.h"
 
@@ -225,12 +229,163 @@ void bench_pairs(int n_pairs, const std::vector<int>& sizes, const std::string& 
   }
 }
 
+// Dense similar copies (the conformance suite's shapes): radius at polar angle a, stretched.
+fdaqc::Vec2 dense_point(int shape, double phi) {
+  const double a = 2.0 * M_PI * phi;
+  if (shape == 0) {  // smooth blob
+    const double r =
+        1.0 + 0.22 * std::cos(2 * a + 0.3) + 0.1 * std::sin(3 * a) + 0.05 * std::cos(5 * a + 1.1);
+    return fdaqc::Vec2(1.2 * r * std::cos(a), r * std::sin(a));
+  }
+  if (shape == 1) {  // lobed leaf with a pointed apex
+    const double r = 1.0 + 0.5 * std::exp(-8.0 * (1.0 - std::cos(a))) + 0.08 * std::cos(7 * a) +
+                     0.15 * std::cos(a);
+    return fdaqc::Vec2(1.6 * r * std::cos(a), 0.8 * r * std::sin(a));
+  }
+  if (shape == 2) {  // elongated wing
+    const double r =
+        1.0 + 0.12 * std::cos(a + 0.5) + 0.06 * std::sin(2 * a) + 0.03 * std::cos(4 * a + 0.2);
+    return fdaqc::Vec2(3.0 * r * std::cos(a), 0.7 * r * std::sin(a) + 0.15 * std::cos(2 * a));
+  }
+  // near-symmetric five lobes (tip radii 0.4 % apart)
+  const double r = 1.0 + 0.35 * std::cos(5 * a) + 0.003 * std::cos(a) * (1.0 + std::cos(5 * a));
+  return fdaqc::Vec2(r * std::cos(a), r * std::sin(a));
+}
+
+fdaqc::ClosedCurve dense_curve(int shape, int m, double alpha, double scale, double start,
+                               double warp) {
+  fdaqc::ClosedCurve c;
+  c.points.resize(m, 2);
+  const Eigen::Matrix2d R = Eigen::Rotation2Dd(alpha).toRotationMatrix();
+  for (int k = 0; k < m; ++k) {
+    const double u = static_cast<double>(k) / m;
+    const fdaqc::Vec2 p = dense_point(shape, start + u + warp * std::sin(2.0 * M_PI * u));
+    c.points.row(k) = (scale * R * p + fdaqc::Vec2(3.0, -1.0)).transpose();
+  }
+  return c;
+}
+
+// Before/after of the continuous start point (docs/registration.md): every registrar with
+// offset_candidates: 0 (integer start points) and with its defaults.
+void bench_start_point(const std::vector<int>& sizes, int n_pairs) {
+  const auto& reg = fdaqc::builtin_registries().registrars;
+  const char* shape_names[] = {"blob", "lobed leaf", "wing", "five lobes"};
+  std::printf(
+      "\n### Continuous start point: dense similar copies (2,500 vs 3,000 input points, "
+      "target non-uniform, other start, rotated, scaled), 6 starts per shape\n\n");
+  std::printf(
+      "| N | registrar | start point | ms/pair (mean) | mean d | max d | mean corr. error "
+      "(samples) | max corr. error (samples) | rotation off by > 0.1 rad |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|\n");
+  for (int n : sizes) {
+    std::vector<std::pair<fdaqc::SrvfCurve, fdaqc::SrvfCurve>> pairs;
+    const double alpha = 2.2;
+    for (int shape = 0; shape < 4; ++shape)
+      for (int k = 0; k < 6; ++k) {
+        const double start = shape == 3 ? 0.2 * (k % 5) + 0.0013 * (k + 1) : 0.1 + 0.1371 * k;
+        pairs.push_back(
+            {fdaqc::prepare_srvf_curve(dense_curve(shape, 2500, 0, 1, 0, 0), n),
+             fdaqc::prepare_srvf_curve(dense_curve(shape, 3000, alpha, 3.5, start, 0.05), n)});
+      }
+    for (const auto& name : reg.names()) {
+      for (int variant = 0; variant < 2; ++variant) {
+        auto r = variant == 0 ? reg.create(name, YAML::Load("{offset_candidates: 0}"))
+                              : reg.create(name);
+        double ms = 0, mean_d = 0, max_d = 0, mean_e = 0, max_e = 0;
+        int wrong_rotation = 0;
+        for (const auto& [a, b] : pairs) {
+          const auto t0 = Clock::now();
+          const auto res = r->register_pair(a, b);
+          ms += ms_since(t0);
+          mean_d += res.distance;
+          max_d = std::max(max_d, res.distance);
+          if (std::abs(std::remainder(res.rotation + alpha, 2 * M_PI)) > 0.1) ++wrong_rotation;
+          // Correspondence error: source sample i ↦ the target outline at u_i, mapped back.
+          const Eigen::VectorXd u = res.correspondence_at_samples();
+          const Eigen::Matrix2d Rinv = Eigen::Rotation2Dd(-alpha).toRotationMatrix();
+          double e = 0.0;
+          for (int i = 0; i < n; ++i) {
+            const fdaqc::Vec2 y = fdaqc::point_at_arc_parameter(b.outline, u[i]);
+            const fdaqc::Vec2 back = Rinv * (y - fdaqc::Vec2(3.0, -1.0)) / 3.5;
+            e += (back - a.original.points.row(i).transpose()).norm() / (a.length / n);
+          }
+          e /= n;
+          mean_e += e;
+          max_e = std::max(max_e, e);
+        }
+        const double np = static_cast<double>(pairs.size());
+        std::printf("| %d | %s | %s | %.2f | %.2e | %.2e | %.3f | %.3f | %d/%zu |\n", n,
+                    name.c_str(), variant == 0 ? "integer" : "continuous", ms / np, mean_d / np,
+                    max_d, mean_e / np, max_e, wrong_rotation, pairs.size());
+        std::fflush(stdout);
+      }
+    }
+  }
+  (void)shape_names;
+
+  // MPEG-7: the continuous start point is a refinement, so the new distance must not exceed
+  // the old on any pair.
+  const auto shapes =
+      load_mpeg7(std::string(FDAQC_SOURCE_DIR) + "/data/fdasrsf_mpeg7_curves/mpeg7_subset.csv");
+  std::map<std::pair<int, int>, int> index;
+  std::vector<int> classes;
+  for (std::size_t i = 0; i < shapes.size(); ++i) {
+    index[{shapes[i].cls, shapes[i].idx}] = static_cast<int>(i);
+    if (classes.empty() || classes.back() != shapes[i].cls) classes.push_back(shapes[i].cls);
+  }
+  std::vector<std::pair<int, int>> pairs;
+  const int nc = static_cast<int>(classes.size());
+  for (int i = 0; i < 6 && static_cast<int>(pairs.size()) < n_pairs; ++i)
+    for (int c = 0; c < nc && static_cast<int>(pairs.size()) < n_pairs; ++c) {
+      pairs.push_back({index[{classes[c], i}], index[{classes[c], (i + 1) % 6}]});
+      if (static_cast<int>(pairs.size()) < n_pairs)
+        pairs.push_back({index[{classes[c], i}], index[{classes[(c + 1 + i) % nc], i}]});
+    }
+  std::printf("\n### Continuous start point on %zu MPEG-7 pairs, one thread\n\n", pairs.size());
+  std::printf(
+      "| N | registrar | ms/pair integer | ms/pair continuous | mean d integer | mean d "
+      "continuous | pairs new <= old | max (new - old) | mean (new - old) |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|\n");
+  for (int n : sizes) {
+    std::vector<fdaqc::SrvfCurve> prepared;
+    for (const auto& s : shapes) prepared.push_back(fdaqc::prepare_srvf_curve(s.curve, n));
+    for (const auto& name : reg.names()) {
+      double ms[2] = {0, 0}, mean_d[2] = {0, 0};
+      std::vector<double> d[2];
+      for (int variant = 0; variant < 2; ++variant) {
+        auto r = variant == 0 ? reg.create(name, YAML::Load("{offset_candidates: 0}"))
+                              : reg.create(name);
+        for (auto [a, b] : pairs) {
+          const auto t0 = Clock::now();
+          const auto res = r->register_pair(prepared[a], prepared[b]);
+          ms[variant] += ms_since(t0);
+          d[variant].push_back(res.distance);
+          mean_d[variant] += res.distance;
+        }
+      }
+      int not_worse = 0;
+      double max_diff = -1e300, mean_diff = 0;
+      for (std::size_t p = 0; p < pairs.size(); ++p) {
+        const double diff = d[1][p] - d[0][p];
+        if (diff <= 1e-12) ++not_worse;
+        max_diff = std::max(max_diff, diff);
+        mean_diff += diff;
+      }
+      const double np = static_cast<double>(pairs.size());
+      std::printf("| %d | %s | %.2f | %.2f | %.5f | %.5f | %d/%zu | %+.2e | %+.2e |\n", n,
+                  name.c_str(), ms[0] / np, ms[1] / np, mean_d[0] / np, mean_d[1] / np, not_worse,
+                  pairs.size(), max_diff, mean_diff / np);
+      std::fflush(stdout);
+    }
+  }
+}
+
 }  // namespace
 
 int bench_registration(int argc, char** argv) {
   int n_pairs = 120;
   std::vector<int> sizes{200, 400};
-  bool dp = true, pairs = true;
+  bool dp = true, pairs = true, start_point = false;
   std::string only, params, ref_params;
   int repeat = 1;
   for (int i = 1; i < argc; ++i) {
@@ -251,6 +406,8 @@ int bench_registration(int argc, char** argv) {
       repeat = std::max(1, std::stoi(argv[++i]));
     else if (a == "--skip-pairs")
       pairs = false;
+    else if (a == "--start-point")
+      start_point = true;
     else {
       std::fprintf(stderr, "unknown option %s\n", a.c_str());
       return 1;
@@ -259,5 +416,6 @@ int bench_registration(int argc, char** argv) {
   std::printf("## Registration\n");
   if (dp) bench_dp();
   if (pairs) bench_pairs(n_pairs, sizes, only, params, ref_params, repeat);
+  if (start_point) bench_start_point(sizes, n_pairs);
   return 0;
 }

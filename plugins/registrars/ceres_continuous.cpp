@@ -117,14 +117,17 @@ class NegativeInnerProduct final : public ceres::FirstOrderFunction {
 
 std::string CeresContinuousRegistrar::library_version() { return CERES_VERSION_STRING; }
 
-CeresContinuousRegistrar::CeresContinuousRegistrar(const Options& options) : options_(options) {
+CeresContinuousRegistrar::CeresContinuousRegistrar(const Options& options)
+    : options_(options), kernel_(options.max_step) {
   if (options.initializer == "full_dp") {
     FullDpRegistrar::Options o;
     o.max_step = options.max_step;
+    o.offset_candidates = options.offset_candidates;
     initializer_ = std::make_unique<FullDpRegistrar>(o);
   } else {
     ShiftSparseDpRegistrar::Options o;
     o.max_step = options.max_step;
+    o.offset_candidates = options.offset_candidates;
     initializer_ = std::make_unique<ShiftSparseDpRegistrar>(o);
   }
 }
@@ -136,11 +139,14 @@ RegistrationResult CeresContinuousRegistrar::register_pair(const SrvfCurve& sour
   check_registration_inputs(source, target, "ceres_continuous");
   RegistrationResult init = initializer_->register_pair(source, target);
   const int n = init.n_samples;
-  const WarpEvaluator eval(source.q_complex, target.q_complex);
-  const double f0 = eval.inner_product(init.gamma, init.shift, init.rotation);
+  // The initialiser's inner product is taken against the target re-sampled at its continuous
+  // start point; L-BFGS works against that re-sampled target, m being a change from it.
+  const SrvfCurve start_target = srvf_curve_at_offset(target, init.shift);
+  const WarpEvaluator eval(source.q_complex, start_target.q_complex);
+  const double f0 = init.inner_product;
 
-  auto* fn = new NegativeInnerProduct(eval, init.gamma, init.shift, options_.warp_terms,
-                                      options_.refine_shift);
+  auto* fn =
+      new NegativeInnerProduct(eval, init.gamma, 0.0, options_.warp_terms, options_.refine_shift);
   ceres::GradientProblem problem(fn);  // takes ownership of fn
   std::vector<double> x(2 + 2 * options_.warp_terms, 0.0);
   // All parameters are changes from the initialiser (x = 0 is its result, up to the nudge
@@ -193,19 +199,31 @@ RegistrationResult CeresContinuousRegistrar::register_pair(const SrvfCurve& sour
   result.message = "ceres_continuous: initialiser kept (" + summary.message + ")";
   const Eigen::VectorXd gamma = fn->gamma_at(x.data());
   if (gamma.size() == n + 1) {
-    double shift = init.shift + (options_.refine_shift ? x[1] : 0.0);
-    shift -= std::floor(shift);
-    // Closed-form rotation refit on the refined warp (free improvement, docs/method.md §3.4).
-    const Complex corr = eval.correlation(gamma, shift);
-    const double theta = best_rotation(corr);
-    const double f1 = std::abs(corr) / n;
-    if (std::isfinite(f1) && f1 > f0 + 1e-12) {
+    // The shift m of L-BFGS moves the warp over the piecewise-constant cells of the re-sampled
+    // target; the start point is then re-optimised by re-sampling the outline itself at the
+    // refined warp (golden-section search, closed-form rotation), the model the result reports.
+    DpPairSolver solver(source, target, kernel_);
+    const double m = options_.refine_shift ? x[1] : 0.0;
+    SeedCandidate line;
+    if (options_.offset_candidates > 0) {
+      line = solver.best_offset((init.shift + m) * n, gamma);
+    } else {  // integer start points: the L-BFGS shift in the one cell model, as it is
+      line.score = std::abs(eval.correlation(gamma, m)) / n;
+      line.theta = best_rotation(eval.correlation(gamma, m));
+      const double off = (init.shift + m) * n, fl = std::floor(off);
+      line.seed = static_cast<int>(fl);
+      line.fraction = off - fl;
+    }
+    if (std::isfinite(line.score) && line.score > f0 + 1e-12) {
+      double shift = (line.seed + line.fraction) / n;
+      shift -= std::floor(shift);
+      if (shift >= 1.0) shift = 0.0;
       result.gamma = gamma;
       result.shift = shift;
       result.shift_samples = static_cast<int>(std::lround(shift * n)) % n;
-      result.rotation = theta;
-      result.inner_product = eval.inner_product(gamma, shift, theta);
-      result.message = "ceres_continuous: refined by " + std::to_string(f1 - f0) + " (" +
+      result.rotation = line.theta;
+      result.inner_product = line.score;
+      result.message = "ceres_continuous: refined by " + std::to_string(line.score - f0) + " (" +
                        std::to_string(iterations) + " L-BFGS iterations: " + summary.message + ")";
     }
   }

@@ -6,10 +6,13 @@
 // (WarpEvaluator; γ piecewise linear on the source grid), i.e. it optimises the quantity it
 // reports (docs/method.md §3.5 caution). The refinement is accepted only if that inner product
 // improves, so the result is never worse than the initialiser's. It cannot fix a wrong seed.
+// The target is taken re-sampled from its outline at the initialiser's continuous start point,
+// and after L-BFGS the start offset is re-optimised by re-sampling (docs/registration.md).
 #include <memory>
 #include <string>
 
 #include "fdaqc/config/fields.h"
+#include "fdaqc/curve/dp.h"
 #include "fdaqc/interfaces/curve_registrar.h"
 
 namespace fdaqc {
@@ -23,8 +26,10 @@ class CeresContinuousRegistrar : public CurveRegistrar {
     int max_iterations = 200;  // L-BFGS iteration cap
     double function_tolerance = 1e-12;  // relative change of the objective that stops L-BFGS
     int kicks = 8;
-    int restarts = 8;          // L-BFGS restarts from where it stopped, while they still gain
-    bool refine_shift = true;  // optimise the continuous seed shift m
+    int restarts = 8;           // L-BFGS restarts from where it stopped, while they still gain
+    bool refine_shift = true;   // optimise the continuous seed shift m
+    int offset_candidates = 3;  // initialiser's continuous start-point candidates (0: off, and
+                                // no start-offset search after L-BFGS either)
     template <class V>
     void visit(V& v) {
       v.choice("initializer", initializer, "DP registrar that provides the starting point",
@@ -42,6 +47,10 @@ class CeresContinuousRegistrar : public CurveRegistrar {
       v.field("function_tolerance", function_tolerance,
               "relative objective change that stops L-BFGS", config::Range{0, 1});
       v.field("refine_shift", refine_shift, "optimise the continuous seed shift");
+      v.field("offset_candidates", offset_candidates,
+              "distinct best candidates of the initialiser whose start point is refined "
+              "continuously; 0: integer start points and no start-offset search after L-BFGS",
+              config::Range{0, 1000});
     }
   };
 
@@ -54,6 +63,7 @@ class CeresContinuousRegistrar : public CurveRegistrar {
  private:
   Options options_;
   std::unique_ptr<CurveRegistrar> initializer_;
+  DpKernel kernel_;  ///< only for DpPairSolver's start-offset search (no DP is run)
 };
 
 }  // namespace fdaqc

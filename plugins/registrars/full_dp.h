@@ -16,9 +16,12 @@ class FullDpRegistrar : public CurveRegistrar {
  public:
   struct Options {
     int max_step = 7;  // DP step-set size M: steps (a,b) coprime, 1 ≤ a,b ≤ M (docs/method.md §3.3)
-    int seed_rounds = 3;  // DP + rotation-refit rounds at every seed
-    int top_k = 24;       // best seeds after those rounds that are iterated further
-    int rounds = 30;      // further rounds on the top-k seeds (they stop once nothing improves)
+    int seed_rounds = 3;    // DP + rotation-refit rounds at every seed
+    int top_k = 24;         // best seeds after those rounds that are iterated further
+    int rounds = 30;        // further rounds on the top-k seeds (they stop once nothing improves)
+    int offset_screen = 8;  // distinct seeds screened by the offset search alone
+    int offset_candidates = 3;  // best screened seeds whose start point is refined (0: off)
+    int offset_rounds = 2;      // DP + refit rounds per start-offset refinement step
     // Rotation offsets (rad) tried from the winner before its last rounds (polish_rotation)
     std::vector<double> polish_offsets{-0.05, -0.02, 0.02, 0.05};
     template <class V>
@@ -32,6 +35,16 @@ class FullDpRegistrar : public CurveRegistrar {
       v.field("top_k", top_k, "best seeds iterated further", config::Range{1, 100000});
       v.field("rounds", rounds, "further DP + rotation-refit rounds on the top-k seeds (0: none)",
               config::Range{0, 100});
+      v.field("offset_screen", offset_screen,
+              "distinct seeds screened by the continuous start-offset search at their warp",
+              config::Range{1, 1000});
+      v.field("offset_candidates", offset_candidates,
+              "best screened seeds whose start point is refined continuously with DPs (0: "
+              "integer start points only)",
+              config::Range{0, 1000});
+      v.field("offset_rounds", offset_rounds,
+              "DP + rotation-refit rounds after each continuous start-point step",
+              config::Range{1, 100});
     }
   };
 

@@ -34,9 +34,9 @@ RegistrationResult ShiftSparseDpRegistrar::register_pair(const SrvfCurve& source
   // the best coarse seeds, apart by more than one coarse step, get a fine strip DP around
   // their coarse warp.
   const int nc = options_.coarse_factor > 1 ? n / options_.coarse_factor : 0;
+  std::vector<SeedCandidate> coarse;  // every coarse seed, best first (kept for stage (d))
   if (nc >= kMinCoarseSize && options_.coarse_candidates > 0) {
     solver.set_coarse(nc);
-    std::vector<SeedCandidate> coarse;
     coarse.reserve(nc);
     // The coarse seeds are anchored at the rigid seed s0, so that rolling the target's start
     // point by k moves every seed tried by k: the search is then the same problem exactly
@@ -77,6 +77,7 @@ RegistrationResult ShiftSparseDpRegistrar::register_pair(const SrvfCurve& source
   // (c) hill-climb over seeds from the best candidates, strip DPs around the current warp
   // moved by the seed change (target index j ↦ j - δ).
   const int n_climb = std::min<int>(options_.climb_candidates, static_cast<int>(pool.size()));
+  std::vector<SeedCandidate> finalists = pool;
   for (int c = 0; c < n_climb; ++c) {
     SeedCandidate cur = pool[c];
     for (;;) {
@@ -97,6 +98,7 @@ RegistrationResult ShiftSparseDpRegistrar::register_pair(const SrvfCurve& source
       cur = std::move(step_best);
     }
     if (cur.score > best.score) best = cur;
+    finalists.push_back(cur);
   }
   // Winner: full-grid DPs from its θ until the score stops improving (the strip may have cut
   // the path short, and the rotation rounds converge slowly; dp_registration.cpp).
@@ -106,6 +108,43 @@ RegistrationResult ShiftSparseDpRegistrar::register_pair(const SrvfCurve& source
   }
   if (!options_.polish_offsets.empty())
     best = solver.polish_rotation(best, options_.polish_offsets, options_.final_rounds);
+  // (d) continuous start point (docs/registration.md). Not only the winner: on a
+  // near-symmetric shape the integer seeds can rank a lobe swap first, the true match having
+  // lost to the fractional offset. So the distinct local optima — the finalists, and the best
+  // coarse seeds of other regions, given a fine strip DP — are screened by the offset search
+  // at their fixed warp (cheap, no DP), and the `offset_candidates` best of that screen are
+  // refined with DPs.
+  if (options_.offset_candidates > 0) {
+    const int separation = std::max(options_.climb_reach, n / kOffsetSeparationDivisor);
+    finalists.push_back(best);
+    std::vector<SeedCandidate> screen =
+        distinct_candidates(finalists, n, options_.offset_screen, separation);
+    for (const SeedCandidate& c : coarse) {
+      if (static_cast<int>(screen.size()) >= options_.offset_screen) break;
+      bool near = false;
+      for (const SeedCandidate& o : screen) {
+        const int d = std::abs(c.seed - o.seed) % n;
+        near = near || std::min(d, n - d) <= separation;
+      }
+      if (near) continue;
+      const DpBand band = band_around(c.gamma, 0, options_.coarse_strip_half_width);
+      screen.push_back(solver.solve_seed(c.seed, c.theta, 1, &band));
+    }
+    for (SeedCandidate& c : screen) {
+      if (c.seed == best.seed) c = best;
+      SeedCandidate line =
+          solver.best_offset(c.seed + c.fraction, c.gamma, kOffsetScreenEvaluations);
+      if (line.score > c.score) c = std::move(line);
+    }
+    double screened_best = 0.0;
+    for (const SeedCandidate& c : screen) screened_best = std::max(screened_best, c.score);
+    for (const SeedCandidate& c :
+         distinct_candidates(screen, n, options_.offset_candidates, separation)) {
+      if (c.score < screened_best - kOffsetRefineMargin) break;  // best first
+      SeedCandidate r = solver.refine_offset(c, options_.offset_rounds, options_.strip_half_width);
+      if (r.score > best.score) best = std::move(r);
+    }
+  }
   RegistrationResult result = solver.make_result(best);
   result.message = "shift_sparse_dp: " + std::to_string(solver.dp_calls()) + " DPs";
   return result;

@@ -23,6 +23,9 @@ class ShiftSparseDpRegistrar : public CurveRegistrar {
     int climb_candidates = 3;         // best distinct candidates hill-climbed in stage (c)
     int climb_reach = 2;              // neighbours s±1..s±reach tried at each climbing step
     int strip_half_width = 10;        // half-width (samples) of the strip DPs while climbing
+    int offset_screen = 8;            // distinct candidates screened by the offset search alone
+    int offset_candidates = 3;  // best screened candidates whose start point is refined (0: off)
+    int offset_rounds = 2;      // DP + refit rounds per start-offset refinement step
     // Rotation offsets (rad) tried from the winner before its last rounds (polish_rotation)
     std::vector<double> polish_offsets{-0.05, -0.02, 0.02, 0.05};
     template <class V>
@@ -51,11 +54,25 @@ class ShiftSparseDpRegistrar : public CurveRegistrar {
               config::Range{1, 100});
       v.field("strip_half_width", strip_half_width, "half-width of strip DPs (samples)",
               config::Range{1, 100000});
+      v.field("offset_screen", offset_screen,
+              "distinct candidates (finalists, then coarse seeds of other regions) screened by "
+              "the continuous start-offset search at their warp",
+              config::Range{1, 1000});
+      v.field("offset_candidates", offset_candidates,
+              "best screened candidates whose start point is refined continuously with DPs (0: "
+              "integer start points only)",
+              config::Range{0, 1000});
+      v.field("offset_rounds", offset_rounds,
+              "DP + rotation-refit rounds after each continuous start-point step",
+              config::Range{1, 100});
     }
   };
 
   /// The coarse stage is skipped when N/coarse_factor is below this.
   static constexpr int kMinCoarseSize = 8;
+  /// Candidates of the continuous start-point stage are distinct when their seeds are more than
+  /// N/kOffsetSeparationDivisor samples apart (one local optimum each).
+  static constexpr int kOffsetSeparationDivisor = 32;
 
   explicit ShiftSparseDpRegistrar(const Options& options);
   RegistrationResult register_pair(const SrvfCurve& source, const SrvfCurve& target) const override;

@@ -4,11 +4,14 @@
 // unshifted curve, only a quarter of the shifts searched.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include <Eigen/Geometry>
 
+#include "fdaqc/core/closed_curve.h"
 #include "fdaqc/core/errors.h"
 #include "fdaqc/curve/resample.h"
 #include "fdaqc/curve/srvf.h"
@@ -57,14 +60,29 @@ ClosedCurve make_curve(int variant, const Similarity& T = {}, double start = 0.0
   return c;
 }
 
-// The prepared shape's samples rolled by k and moved by T (no resampling: exact).
+// The prepared shape's samples rolled by k and moved by T (no resampling: exact). Its outline is
+// s's outline moved by T and started at the arc parameter k/N of sample k, so that continuous
+// start offsets re-sample the same polygon.
 SrvfCurve rolled(const SrvfCurve& s, int k, const Similarity& T = {}) {
   ClosedCurve c;
   const int n = s.size();
   c.points.resize(n, 2);
   for (int i = 0; i < n; ++i)
     c.points.row(i) = T.apply(s.original.points.row((i + k) % n).transpose()).transpose();
-  return srvf_curve_from_samples(c);
+  SrvfCurve out = srvf_curve_from_samples(c);
+  const Eigen::VectorXd t = arc_parameters(s.outline);
+  const double tk = static_cast<double>(k % n) / n;
+  const int m = s.outline.size();
+  std::vector<Vec2> pts{point_at_arc_parameter(s.outline, tk)};
+  for (int j = 0; j < m; ++j) {
+    const int v = (std::upper_bound(t.data(), t.data() + m, tk) - t.data() + j) % m;
+    pts.push_back(s.outline.points.row(v).transpose());
+  }
+  out.outline.points.resize(static_cast<Eigen::Index>(pts.size()), 2);
+  for (std::size_t i = 0; i < pts.size(); ++i)
+    out.outline.points.row(i) = T.apply(pts[i]).transpose();
+  remove_duplicate_points(out.outline);
+  return out;
 }
 
 // Target point at parameter u (linear between the equally spaced samples of `original`).
@@ -95,8 +113,11 @@ void check_result_contract(const RegistrationResult& r, const SrvfCurve& a, cons
   CHECK(std::abs(r.rotation_matrix(0, 1) + std::sin(r.rotation)) < 1e-12);
   CHECK(r.inner_product <= 1.0 + 1e-9);
   CHECK(std::abs(r.distance - std::acos(std::clamp(r.inner_product, -1.0, 1.0))) < 1e-12);
-  const WarpEvaluator eval(a.q_complex, b.q_complex);
-  CHECK(std::abs(eval.inner_product(r.gamma, r.shift, r.rotation) - r.inner_product) < 1e-9);
+  // The inner product is taken against the target re-sampled from its outline at the continuous
+  // start point `shift` (docs/registration.md).
+  const SrvfCurve b_at = srvf_curve_at_offset(b, r.shift);
+  const WarpEvaluator eval(a.q_complex, b_at.q_complex);
+  CHECK(std::abs(eval.inner_product(r.gamma, 0.0, r.rotation) - r.inner_product) < 1e-9);
   CHECK(r.status != Status::kFailure);
   const Eigen::VectorXd u = r.correspondence_at_samples();
   for (int i = 0; i < n; i += 7) {
@@ -120,7 +141,124 @@ double correspondence_error(const RegistrationResult& r, const SrvfCurve& a, con
   return worst;
 }
 
+// Dense test shapes of the similar-copy suite: radius r(a) at polar angle a, then stretched.
+enum class DenseShape { kBlob, kLobedLeaf, kWing, kFiveLobes };
+
+Vec2 dense_point(DenseShape shape, double phi) {
+  const double a = 2.0 * M_PI * phi;
+  switch (shape) {
+    case DenseShape::kBlob: {
+      const double r =
+          1.0 + 0.22 * std::cos(2 * a + 0.3) + 0.1 * std::sin(3 * a) + 0.05 * std::cos(5 * a + 1.1);
+      return Vec2(1.2 * r * std::cos(a), r * std::sin(a));
+    }
+    case DenseShape::kLobedLeaf: {
+      // A leaf with seven marginal lobes and a pointed apex at a = 0.
+      const double r = 1.0 + 0.5 * std::exp(-8.0 * (1.0 - std::cos(a))) + 0.08 * std::cos(7 * a) +
+                       0.15 * std::cos(a);
+      return Vec2(1.6 * r * std::cos(a), 0.8 * r * std::sin(a));
+    }
+    case DenseShape::kWing: {
+      // Elongated, asymmetric, like an insect wing outline.
+      const double r =
+          1.0 + 0.12 * std::cos(a + 0.5) + 0.06 * std::sin(2 * a) + 0.03 * std::cos(4 * a + 0.2);
+      return Vec2(3.0 * r * std::cos(a), 0.7 * r * std::sin(a) + 0.15 * std::cos(2 * a));
+    }
+    case DenseShape::kFiveLobes: {
+      // Five lobes, their tips 0.4 % apart in radius: near-symmetric under a 72° rotation.
+      const double r = 1.0 + 0.35 * std::cos(5 * a) + 0.003 * std::cos(a) * (1.0 + std::cos(5 * a));
+      return Vec2(r * std::cos(a), r * std::sin(a));
+    }
+  }
+  return Vec2::Zero();
+}
+
+// A dense input (m points) of `shape` moved by T: the point k sits at curve parameter
+// φ(u) = start + u + warp·sin(2πu), u = k/m (non-uniform in arc length for warp != 0).
+ClosedCurve dense_curve(DenseShape shape, int m, const Similarity& T = {}, double start = 0.0,
+                        double warp = 0.0) {
+  ClosedCurve c;
+  c.points.resize(m, 2);
+  for (int k = 0; k < m; ++k) {
+    const double u = static_cast<double>(k) / m;
+    c.points.row(k) =
+        T.apply(dense_point(shape, start + u + warp * std::sin(2.0 * M_PI * u))).transpose();
+  }
+  return c;
+}
+
+// Mean correspondence error in source sample spacings against the known similarity: source
+// sample i must map to T(p_i); target points are taken on the target's outline.
+double mean_correspondence_error(const RegistrationResult& r, const SrvfCurve& a,
+                                 const SrvfCurve& b, const Similarity& T) {
+  const int n = a.size();
+  const double h = a.length / n;
+  const Eigen::VectorXd u = r.correspondence_at_samples();
+  double sum = 0.0;
+  for (int i = 0; i < n; ++i) {
+    const Vec2 back = T.inverse(point_at_arc_parameter(b.outline, u[i]));
+    sum += (back - a.original.points.row(i).transpose()).norm() / h;
+  }
+  return sum / n;
+}
+
 }  // namespace
+
+TEST_CASE("every registrar: dense similar copies register to d < 1e-3 at N=200", "[registrar]") {
+  // Two samplings of the same smooth closed curve (2,500–3,000 input points), the target
+  // sampled non-uniformly from another start point and moved by a similarity: the exact answer
+  // is d = 0 at a start offset that is not a whole sample of the N-gon, so the continuous start
+  // point (docs/registration.md) is what brings the distance below the discretisation floor.
+  const auto& reg = builtin_registries().registrars;
+  const int n = 200;
+  const Similarity T{2.2, 3.5, Vec2(40.0, -7.0)};
+  struct Case {
+    DenseShape shape;
+    const char* name;
+    double start;
+  };
+  const Case cases[] = {{DenseShape::kBlob, "blob", 0.3137},
+                        {DenseShape::kLobedLeaf, "lobed leaf", 0.6071},
+                        {DenseShape::kWing, "wing", 0.1249}};
+  for (const std::string& name : reg.names()) {
+    SECTION(name) {
+      const auto r = reg.create(name);
+      for (const Case& c : cases) {
+        INFO(c.name);
+        const SrvfCurve a = prepare_srvf_curve(dense_curve(c.shape, 2500), n);
+        const SrvfCurve b = prepare_srvf_curve(dense_curve(c.shape, 3000, T, c.start, 0.05), n);
+        const auto res = r->register_pair(a, b);
+        check_result_contract(res, a, b);
+        INFO("distance " << res.distance << " shift " << res.shift << " rotation " << res.rotation);
+        CHECK(res.distance < 1e-3);
+        CHECK(std::abs(std::remainder(res.rotation + T.alpha, 2 * M_PI)) < 1e-2);
+        CHECK(mean_correspondence_error(res, a, b, T) < 0.1);
+      }
+    }
+  }
+}
+
+TEST_CASE("every registrar: a near-symmetric five-lobed shape is not matched lobe-swapped",
+          "[registrar]") {
+  // The outline matched to itself started one lobe further on: a rotation by 72° maps every
+  // lobe onto its neighbour at a small but non-zero distance (tip radii differ by 0.4 %), the true
+  // match (rotation 0) has d ≈ 0 but its start offset is not a whole sample.
+  const auto& reg = builtin_registries().registrars;
+  const int n = 200;
+  const SrvfCurve a = prepare_srvf_curve(dense_curve(DenseShape::kFiveLobes, 2500), n);
+  const SrvfCurve b =
+      prepare_srvf_curve(dense_curve(DenseShape::kFiveLobes, 3000, {}, 0.2 + 0.0013, 0.04), n);
+  for (const std::string& name : reg.names()) {
+    SECTION(name) {
+      const auto res = reg.create(name)->register_pair(a, b);
+      check_result_contract(res, a, b);
+      INFO("distance " << res.distance << " rotation " << res.rotation);
+      CHECK(std::abs(std::remainder(res.rotation, 2 * M_PI)) < 1e-2);  // not ±72°
+      CHECK(res.distance < 1e-3);
+      CHECK(mean_correspondence_error(res, a, b, {}) < 0.1);
+    }
+  }
+}
 
 TEST_CASE("every registrar: self-registration gives distance 0 and gamma = id", "[registrar]") {
   const auto& reg = builtin_registries().registrars;

@@ -72,7 +72,8 @@ SeedCandidate DpPairSolver::score_warp(int seed, const Eigen::VectorXd& gamma) c
   return c;
 }
 
-SeedCandidate DpPairSolver::solve_seed(int seed, double theta, int rounds, const DpBand* band) {
+SeedCandidate DpPairSolver::solve_seed(int seed, double theta, int rounds, const DpBand* band,
+                                       bool band_every_round) {
   seed = ((seed % n_) + n_) % n_;
   SeedCandidate best;
   // Rotation rounds: θ ↦ T(θ) = -arg C(γ_DP(θ)) (the closed-form refit of the DP path at θ)
@@ -84,7 +85,7 @@ SeedCandidate DpPairSolver::solve_seed(int seed, double theta, int rounds, const
   // only add candidates, never lose one.
   double th = theta, prev_f = 0.0;
   for (int r = 0; r < std::max(1, rounds); ++r) {
-    const DpBand* b = r == 0 ? band : nullptr;
+    const DpBand* b = r == 0 || band_every_round ? band : nullptr;
     build_gram(seed, th, b);
     bool ok = kernel_.solve_prepared(n_, b, workspace_, path_);
     ++dp_calls_;
@@ -216,11 +217,115 @@ void finish_result(RegistrationResult& r) {
   r.distance = std::acos(std::clamp(r.inner_product, -1.0, 1.0));
 }
 
+SeedCandidate DpPairSolver::score_at_offset(double offset, const Eigen::VectorXd& gamma) {
+  if (!target_outline_) {
+    const ClosedCurve& outline = target_.outline.size() >= 3 ? target_.outline : target_.original;
+    target_outline_.emplace(outline);
+  }
+  // SRVF cells of the re-sampled target pre-shape (srvf_curve_from_samples() without the FFT):
+  // z_i = N·Δp_i/sqrt(N|Δp_i|) of the polygon scaled to unit length.
+  const ClosedCurve p = target_outline_->sample(n_, offset / n_);
+  std::vector<Complex> z(n_);
+  double length = 0.0;
+  for (int i = 0; i < n_; ++i) {
+    const Vec2 d = (p.points.row((i + 1) % n_) - p.points.row(i)).transpose();
+    length += d.norm();
+    const double speed = n_ * d.norm();
+    z[i] = speed > 0.0 ? Complex(n_ * d.x(), n_ * d.y()) / std::sqrt(speed) : Complex(0.0);
+  }
+  const double scale = 1.0 / std::sqrt(length);
+  for (Complex& v : z) v *= scale;
+  const WarpEvaluator eval(source_.q_complex, z);
+  const Complex corr = eval.correlation(gamma, 0.0);
+  SeedCandidate c;
+  const double fl = std::floor(offset);
+  c.seed = ((static_cast<int>(fl) % n_) + n_) % n_;
+  c.fraction = offset - fl;
+  c.gamma = gamma;
+  c.theta = best_rotation(corr);
+  c.score = std::abs(corr) / n_;
+  return c;
+}
+
+SeedCandidate DpPairSolver::best_offset(double centre, const Eigen::VectorXd& gamma,
+                                        int evaluations) {
+  // F is smooth in the offset between the kinks where a re-sampled point crosses an outline
+  // vertex (tiny on dense outlines), and the bracket ±1 sample holds the continuous optimum
+  // next to an integer seed.
+  constexpr double kInvPhi = 0.6180339887498949;
+  double lo = centre - 1.0, hi = centre + 1.0;
+  double x1 = hi - kInvPhi * (hi - lo), x2 = lo + kInvPhi * (hi - lo);
+  SeedCandidate c1 = score_at_offset(x1, gamma), c2 = score_at_offset(x2, gamma);
+  for (int e = 2; e < evaluations; ++e) {
+    if (c1.score >= c2.score) {
+      hi = x2;
+      x2 = x1;
+      c2 = std::move(c1);
+      x1 = hi - kInvPhi * (hi - lo);
+      c1 = score_at_offset(x1, gamma);
+    } else {
+      lo = x1;
+      x1 = x2;
+      c1 = std::move(c2);
+      x2 = lo + kInvPhi * (hi - lo);
+      c2 = score_at_offset(x2, gamma);
+    }
+  }
+  return c1.score >= c2.score ? c1 : c2;
+}
+
+SeedCandidate DpPairSolver::refine_offset(const SeedCandidate& c, int rounds, int strip_half_width,
+                                          int iterations) {
+  SeedCandidate best = c;
+  for (int it = 0; it < iterations; ++it) {
+    // (1) Offset at the fixed warp; the candidate's own offset competes, so it cannot lose.
+    SeedCandidate line = best_offset(best.seed + best.fraction, best.gamma);
+    const double before = best.score;
+    if (line.score > best.score) best = std::move(line);
+    // (2) DP + rotation rounds against the target re-sampled at that offset.
+    const double offset = best.seed + best.fraction;
+    const SrvfCurve shifted = srvf_curve_at_offset(target_, offset / n_);
+    DpPairSolver sub(source_, shifted, kernel_);
+    const DpBand band = band_around(best.gamma, 0, strip_half_width);
+    SeedCandidate d = sub.solve_seed(0, best.theta, rounds, &band, true);
+    dp_calls_ += sub.dp_calls();
+    if (d.score > best.score) {
+      d.seed = best.seed;
+      d.fraction = best.fraction;
+      best = std::move(d);
+    }
+    if (!(best.score > before + kRoundTolerance)) break;
+  }
+  return best;
+}
+
+std::vector<SeedCandidate> distinct_candidates(std::vector<SeedCandidate> candidates, int n,
+                                               int count, int min_separation) {
+  std::stable_sort(
+      candidates.begin(), candidates.end(),
+      [](const SeedCandidate& a, const SeedCandidate& b) { return a.score > b.score; });
+  std::vector<SeedCandidate> out;
+  for (SeedCandidate& c : candidates) {
+    if (static_cast<int>(out.size()) >= count) break;
+    if (!c.valid()) continue;
+    bool near = false;
+    for (const SeedCandidate& o : out) {
+      const int d = std::abs(c.seed - o.seed) % n;
+      near = near || std::min(d, n - d) <= min_separation;
+    }
+    if (!near) out.push_back(std::move(c));
+  }
+  return out;
+}
+
 RegistrationResult DpPairSolver::make_result(const SeedCandidate& c) const {
   RegistrationResult r;
   r.n_samples = n_;
-  r.shift_samples = c.seed;
-  r.shift = static_cast<double>(c.seed) / n_;
+  double shift = (c.seed + c.fraction) / n_;
+  shift -= std::floor(shift);
+  if (shift >= 1.0) shift = 0.0;
+  r.shift = shift;
+  r.shift_samples = static_cast<int>(std::lround(shift * n_)) % n_;
   r.rotation = c.theta;
   r.gamma = c.gamma;
   r.inner_product = c.score;

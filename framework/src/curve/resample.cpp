@@ -56,6 +56,38 @@ ClosedCurve resample_arc_length(const ClosedCurve& curve, int n) {
   return out;
 }
 
+ArcLengthSampler::ArcLengthSampler(const ClosedCurve& curve) : curve_(curve) {
+  if (curve.size() < 2) throw InputError("ArcLengthSampler: curve has fewer than 2 points");
+  cum_ = cumulative_lengths(curve);
+  if (!(length() > 0.0) || !std::isfinite(length()))
+    throw InputError("ArcLengthSampler: curve has zero or non-finite length");
+}
+
+ClosedCurve ArcLengthSampler::sample(int n, double offset) const {
+  if (n < 3) throw InputError("ArcLengthSampler: need n >= 3 samples, got " + std::to_string(n));
+  const double total = length();
+  const Eigen::Index m = curve_.size();
+  offset -= std::floor(offset);
+  ClosedCurve out;
+  out.points.resize(n, 2);
+  for (int k = 0; k < n; ++k) {
+    // Same arithmetic as resample_arc_length() at offset 0, so integer offsets of an
+    // arc-length polygon reproduce its samples.
+    double t = offset + static_cast<double>(k) / static_cast<double>(n);
+    if (t >= 1.0) t -= 1.0;
+    const double s = total * t;
+    // Segment h with cum_[h] <= s < cum_[h+1].
+    Eigen::Index h = static_cast<Eigen::Index>(
+                         std::upper_bound(cum_.data(), cum_.data() + m + 1, s) - cum_.data()) -
+                     1;
+    h = std::clamp<Eigen::Index>(h, 0, m - 1);
+    const double len = cum_[h + 1] - cum_[h];
+    const double f = len > 0.0 ? std::clamp((s - cum_[h]) / len, 0.0, 1.0) : 0.0;
+    out.points.row(k) = (1.0 - f) * curve_.points.row(h) + f * curve_.points.row((h + 1) % m);
+  }
+  return out;
+}
+
 Vec2 point_at_arc_parameter(const ClosedCurve& curve, double t) {
   if (curve.size() < 2) throw InputError("point_at_arc_parameter: curve has fewer than 2 points");
   const Eigen::VectorXd cum = cumulative_lengths(curve);

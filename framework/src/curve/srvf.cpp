@@ -113,7 +113,16 @@ SrvfCurve prepare_srvf_curve(const ClosedCurve& curve, int n_samples) {
   if (signed_area(oriented) == 0.0) throw InputError("prepare_srvf_curve: curve has zero area");
   orient_counter_clockwise(oriented);
 
-  return srvf_curve_from_samples(resample_arc_length(oriented, n_samples));
+  SrvfCurve out = srvf_curve_from_samples(resample_arc_length(oriented, n_samples));
+  out.outline = std::move(oriented);
+  return out;
+}
+
+SrvfCurve srvf_curve_at_offset(const SrvfCurve& shape, double offset) {
+  const ClosedCurve& outline = shape.outline.size() >= 3 ? shape.outline : shape.original;
+  SrvfCurve out = srvf_curve_from_samples(ArcLengthSampler(outline).sample(shape.size(), offset));
+  out.outline = outline;
+  return out;
 }
 
 SrvfCurve srvf_curve_from_samples(const ClosedCurve& samples) {
@@ -127,6 +136,7 @@ SrvfCurve srvf_curve_from_samples(const ClosedCurve& samples) {
   SrvfCurve out;
   out.original = samples;
   orient_counter_clockwise(out.original);
+  out.outline = out.original;
   out.length = perimeter(out.original);
   if (!(out.length > 0.0)) throw InputError("prepare_srvf_curve: curve has zero length");
   out.centroid = out.original.points.colwise().mean().transpose();

@@ -4,6 +4,7 @@
 // shared between threads (registrars create one per call, so register_pair stays const and
 // thread-safe).
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -11,6 +12,7 @@
 
 #include "fdaqc/curve/dp.h"
 #include "fdaqc/curve/registration_result.h"
+#include "fdaqc/curve/resample.h"
 #include "fdaqc/curve/rigid.h"
 #include "fdaqc/curve/srvf.h"
 #include "fdaqc/curve/warp.h"
@@ -22,9 +24,22 @@ namespace fdaqc {
 void check_registration_inputs(const SrvfCurve& source, const SrvfCurve& target,
                                const std::string& who);
 
-/// A registration candidate: integer seed, rotation, warp and its exact score.
+/// Golden-section evaluations of the start-offset search: bracket ±1 sample → 2·0.618^19 ≈
+/// 2e-4 samples, where F is flat to ~1e-9 (quadratic near its maximum).
+constexpr int kOffsetSearchEvaluations = 20;
+/// Fewer for the screen of candidates (bracket ≈ 6e-3 samples), which only ranks them.
+constexpr int kOffsetScreenEvaluations = 12;
+/// Screened candidates are refined with DPs only if their screened F is within this of the
+/// best screened F: a DP re-run at a refined offset moves F by far less on the test shapes
+/// and MPEG-7, so a candidate further behind cannot win (docs/registration.md).
+constexpr double kOffsetRefineMargin = 5e-3;
+
+/// A registration candidate: seed, rotation, warp and its exact score. The target's start point is
+/// at seed + fraction samples; fraction != 0 only after refine_offset(), and then the score is
+/// taken against the target re-sampled from its outline there (srvf_curve_at_offset()).
 struct SeedCandidate {
   int seed = 0;
+  double fraction = 0.0;  ///< continuous part of the start offset, in samples, in [0,1)
   double theta = 0.0;
   Eigen::VectorXd gamma;                                    ///< N+1 samples
   double score = -std::numeric_limits<double>::infinity();  ///< exact F (one SRVF model)
@@ -53,7 +68,10 @@ class DpPairSolver {
   /// of the refit, see dp_registration.cpp) while θ moves and the exact score improves by
   /// more than kRoundTolerance. Returns the best (exactly scored) candidate. With `band`, the first
   /// DP is the strip variant; if no path fits the strip it falls back to the full grid.
-  SeedCandidate solve_seed(int seed, double theta, int rounds, const DpBand* band = nullptr);
+  /// With `band_every_round`, every round is a strip DP in `band` (full grid only if no path
+  /// fits), for refinements that stay near a known warp.
+  SeedCandidate solve_seed(int seed, double theta, int rounds, const DpBand* band = nullptr,
+                           bool band_every_round = false);
 
   /// Coarse level for coarse-to-fine seed ranking (docs/method.md §3.5.2): the source SRVF
   /// projected in L2 onto `coarse_n` cells (block averages of the fine cells). Throws InputError
@@ -78,7 +96,26 @@ class DpPairSolver {
   /// The exact score and refitted rotation of a warp at a seed (no DP).
   SeedCandidate score_warp(int seed, const Eigen::VectorXd& gamma) const;
 
-  /// RegistrationResult of a candidate with an integer seed (shift = seed/N).
+  /// The exact score and refitted rotation of `gamma` against the target re-sampled from its
+  /// outline with the first sample at `offset` samples (any real; docs/registration.md).
+  SeedCandidate score_at_offset(double offset, const Eigen::VectorXd& gamma);
+
+  /// The start offset (samples) in [centre - 1, centre + 1] maximising score_at_offset() at the
+  /// fixed warp, by golden-section search with `evaluations` ≥ 2 evaluations (final bracket
+  /// 2·0.618^(evaluations-1) samples).
+  SeedCandidate best_offset(double centre, const Eigen::VectorXd& gamma,
+                            int evaluations = kOffsetSearchEvaluations);
+
+  /// Continuous start point (docs/registration.md): from candidate `c`, alternates (1) the
+  /// start offset maximised over c's offset ± 1 sample by golden-section search at the fixed
+  /// warp, the target re-sampled from its outline at each trial offset (exact on the polygon),
+  /// rotation refit in closed form, and (2) solve_seed() at that offset (first DP in a strip of
+  /// `strip_half_width` around the warp, up to `rounds` rounds), for at most `iterations`
+  /// alternations while the score improves. Never worse than `c`.
+  SeedCandidate refine_offset(const SeedCandidate& c, int rounds, int strip_half_width,
+                              int iterations = 2);
+
+  /// RegistrationResult of a candidate (shift = (seed + fraction)/N).
   RegistrationResult make_result(const SeedCandidate& c) const;
 
  private:
@@ -103,7 +140,14 @@ class DpPairSolver {
   DpWorkspace workspace_c_;
   DpPath path_c_;
   int dp_calls_ = 0;
+  std::optional<ArcLengthSampler> target_outline_;  ///< built on the first refine_offset()
 };
+
+/// Keeps candidates (best first) whose seeds are more than `min_separation` samples apart
+/// (circularly, on N samples), at most `count` of them: the distinct local optima whose start
+/// point is refined (the runner-up of a near-symmetric shape may be the true match).
+std::vector<SeedCandidate> distinct_candidates(std::vector<SeedCandidate> candidates, int n,
+                                               int count, int min_separation);
 
 /// Fills the derived fields of a result: rotation_matrix from rotation (θ wrapped to (-π, π]),
 /// distance = arccos(clamp(inner_product, -1, 1)).

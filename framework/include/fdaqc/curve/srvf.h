@@ -26,9 +26,13 @@ int project_to_closed(Points2& q, double tolerance = 1e-12, int max_iterations =
 /// A shape prepared for registration: resampled, translated to centroid 0, scaled to unit
 /// length (pre-shape), its SRVF and cached values the registrars reuse across pairs.
 struct SrvfCurve {
-  ClosedCurve preshape;            ///< #N by 2, unit length, centroid at 0, CCW, arc-length samples
-  Points2 q;                       ///< #N by 2 SRVF of `preshape` (||q||² = 1)
-  ClosedCurve original;            ///< the resampled curve in the input's own units
+  ClosedCurve preshape;  ///< #N by 2, unit length, centroid at 0, CCW, arc-length samples
+  Points2 q;             ///< #N by 2 SRVF of `preshape` (||q||² = 1)
+  ClosedCurve original;  ///< the resampled curve in the input's own units
+  /// The polygon `original` was sampled from (CCW, input units): sample j of `original` lies at
+  /// its normalised arc parameter j/N. Registration re-samples it at continuous start offsets
+  /// (docs/registration.md). For srvf_curve_from_samples() it is the samples themselves.
+  ClosedCurve outline;
   double length = 0.0;             ///< perimeter of `original`
   Vec2 centroid = Vec2::Zero();    ///< vertex centroid removed from `original`
   std::vector<Complex> q_complex;  ///< z_i as complex numbers x + iy
@@ -47,5 +51,11 @@ SrvfCurve prepare_srvf_curve(const ClosedCurve& curve, int n_samples);
 /// rolled or transformed copy of another prepared shape. Throws InputError for fewer than 16
 /// points, non-finite coordinates, zero area or zero length.
 SrvfCurve srvf_curve_from_samples(const ClosedCurve& samples);
+
+/// The shape re-prepared from its `outline` with the first sample at normalised arc parameter
+/// `offset` (any real; wraps) and the same N: the target of a registration with a continuous
+/// start point (RegistrationResult::shift). An integer offset k/N gives `shape`'s samples rolled
+/// by k (up to rounding). Throws InputError as srvf_curve_from_samples().
+SrvfCurve srvf_curve_at_offset(const SrvfCurve& shape, double offset);
 
 }  // namespace fdaqc
