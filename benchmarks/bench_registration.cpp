@@ -3,7 +3,8 @@
 // Usage: fdaqc_bench registration [--pairs P] [--sizes 200,400] [--skip-dp] [--skip-pairs]
 //        [--only NAME[,NAME...] [--params '{key: value}']] [--ref-params '{key: value}']
 //        [--repeat R] [--start-point]  (--params applies when --only names one registrar;
-//        --start-point adds the before/after tables of the continuous start point)
+//        --start-point adds the before/after tables of the continuous start point, --only
+//        selects its registrars too)
 // full_dp (with --ref-params if given) always runs first: it is the reference. --repeat R
 // times each pair R times and keeps the minimum (less disturbed on a shared machine).
 // Run it on one core (taskset -c 0) for the figures in docs/benchmarks.md.
@@ -267,7 +268,10 @@ fdaqc::ClosedCurve dense_curve(int shape, int m, double alpha, double scale, dou
 
 // Before/after of the continuous start point (docs/registration.md): every registrar with
 // offset_candidates: 0 (integer start points) and with its defaults.
-void bench_start_point(const std::vector<int>& sizes, int n_pairs) {
+void bench_start_point(const std::vector<int>& sizes, int n_pairs, const std::string& only) {
+  auto selected = [&](const std::string& name) {
+    return only.empty() || ("," + only + ",").find("," + name + ",") != std::string::npos;
+  };
   const auto& reg = fdaqc::builtin_registries().registrars;
   const char* shape_names[] = {"blob", "lobed leaf", "wing", "five lobes"};
   std::printf(
@@ -288,6 +292,7 @@ void bench_start_point(const std::vector<int>& sizes, int n_pairs) {
              fdaqc::prepare_srvf_curve(dense_curve(shape, 3000, alpha, 3.5, start, 0.05), n)});
       }
     for (const auto& name : reg.names()) {
+      if (!selected(name)) continue;
       for (int variant = 0; variant < 2; ++variant) {
         auto r = variant == 0 ? reg.create(name, YAML::Load("{offset_candidates: 0}"))
                               : reg.create(name);
@@ -306,7 +311,9 @@ void bench_start_point(const std::vector<int>& sizes, int n_pairs) {
           double e = 0.0;
           for (int i = 0; i < n; ++i) {
             const fdaqc::Vec2 y = fdaqc::point_at_arc_parameter(b.outline, u[i]);
-            const fdaqc::Vec2 back = Rinv * (y - fdaqc::Vec2(3.0, -1.0)) / 3.5;
+            // Both inputs carry the offset (3, -1); the target also the rotation and scale.
+            const fdaqc::Vec2 back =
+                Rinv * (y - fdaqc::Vec2(3.0, -1.0)) / 3.5 + fdaqc::Vec2(3.0, -1.0);
             e += (back - a.original.points.row(i).transpose()).norm() / (a.length / n);
           }
           e /= n;
@@ -341,6 +348,7 @@ void bench_start_point(const std::vector<int>& sizes, int n_pairs) {
       if (static_cast<int>(pairs.size()) < n_pairs)
         pairs.push_back({index[{classes[c], i}], index[{classes[(c + 1 + i) % nc], i}]});
     }
+  if (pairs.empty()) return;
   std::printf("\n### Continuous start point on %zu MPEG-7 pairs, one thread\n\n", pairs.size());
   std::printf(
       "| N | registrar | ms/pair integer | ms/pair continuous | mean d integer | mean d "
@@ -350,6 +358,7 @@ void bench_start_point(const std::vector<int>& sizes, int n_pairs) {
     std::vector<fdaqc::SrvfCurve> prepared;
     for (const auto& s : shapes) prepared.push_back(fdaqc::prepare_srvf_curve(s.curve, n));
     for (const auto& name : reg.names()) {
+      if (!selected(name)) continue;
       double ms[2] = {0, 0}, mean_d[2] = {0, 0};
       std::vector<double> d[2];
       for (int variant = 0; variant < 2; ++variant) {
@@ -416,6 +425,6 @@ int bench_registration(int argc, char** argv) {
   std::printf("## Registration\n");
   if (dp) bench_dp();
   if (pairs) bench_pairs(n_pairs, sizes, only, params, ref_params, repeat);
-  if (start_point) bench_start_point(sizes, n_pairs);
+  if (start_point) bench_start_point(sizes, n_pairs, only);
   return 0;
 }

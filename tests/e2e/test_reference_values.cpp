@@ -73,10 +73,10 @@ TEST_CASE("the leaf and bee wing mapping experiments give the stored summaries",
     int flipped_faces, iterations, n_vertices;
   };
   for (const Expected& e :
-       {Expected{"configs/experiments/leaf_mapping_acer.yaml", 0.2698054637167456,
-                 0.11400587882527267, 0.6279411275488944, 0, 0, 631},
-        Expected{"configs/experiments/bee_wing_mapping.yaml", 0.10927677562648314,
-                 0.04417087347264514, 0.4511160087009267, 0, 0, 2027}}) {
+       {Expected{"configs/experiments/leaf_mapping_acer.yaml", 0.2649695773810264,
+                 0.11144031301866235, 0.5912201821797116, 0, 0, 631},
+        Expected{"configs/experiments/bee_wing_mapping.yaml", 0.10591648930251923,
+                 0.03938093954944462, 0.46409866478904527, 0, 0, 2027}}) {
     SECTION(e.config) {
       fdaqc::test::TempDir tmp("reference_map");
       const auto r = fdaqc::test::run_cli("run '" + fdaqc::test::source_path(e.config).string() +

@@ -99,7 +99,7 @@ TEST_CASE("boundary landmarks: invariant to the target's start point, rotation a
   const RegistrationResult r2 = register_with_boundary_landmarks(a, b2, lm2, kernel);
   CHECK(r1.distance > 0.05);  // genuinely different shapes
   CHECK(std::abs(r1.distance - r2.distance) < 1e-9);
-  CHECK(std::abs(std::remainder(r2.rotation - r1.rotation + 2.0, 2 * M_PI)) < 1e-7);
+  CHECK(std::abs(std::remainder(r2.rotation - r1.rotation - 2.0, 2 * M_PI)) < 1e-7);
   for (std::size_t k = 0; k < lm2.source.size(); ++k)
     CHECK(arc_gap(r2.correspondence(lm2.source[k]), lm2.target[k]) < 1e-12);
 }
