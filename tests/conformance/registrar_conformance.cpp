@@ -204,7 +204,9 @@ double mean_correspondence_error(const RegistrationResult& r, const SrvfCurve& a
 
 }  // namespace
 
-TEST_CASE("every registrar: dense similar copies register to d < 1e-3 at N=200", "[registrar]") {
+// [slow]: three N = 200 pairs per registrar, full_dp among them (≈ 5–13 s on a shared machine).
+TEST_CASE("every registrar: dense similar copies register to d < 1e-3 at N=200",
+          "[registrar][slow]") {
   // Two samplings of the same smooth closed curve (2,500–3,000 input points), the target
   // sampled non-uniformly from another start point and moved by a similarity: the exact answer
   // is d = 0 at a start offset that is not a whole sample of the N-gon, so the continuous start

@@ -7,6 +7,8 @@
 #include <cmath>
 #include <map>
 
+#include <yaml-cpp/yaml.h>
+
 #include "fdaqc/io/dataset.h"
 #include "fdaqc/pipeline/map_pair.h"
 #include "plugins/register_builtin.h"
@@ -60,7 +62,10 @@ void check_case(const Case& c, const std::vector<Expected>& expected) {
   const auto a = prepared(c, c.source);
   const auto b = prepared(c, c.target);
   const auto solver = regs.beltrami_solvers.create("lbs_cholmod");
-  const auto registrar = regs.registrars.create("shift_sparse_dp");
+  // Integer start points (the registration these values were recorded with): the test pins
+  // the correctors, not the registration (docs/registration.md, "Continuous start point").
+  const auto registrar =
+      regs.registrars.create("shift_sparse_dp", YAML::Load("{offset_candidates: 0}"));
   auto systems = fdaqc::make_lbs_systems(a, *solver);
   for (const Expected& e : expected) {
     DYNAMIC_SECTION(c.source << " -> " << c.target << " with " << e.corrector) {
