@@ -6,6 +6,7 @@
 #include "commands.h"
 #include "fdaqc/core/errors.h"
 #include "fdaqc/pipeline/ablation.h"
+#include "fdaqc/pipeline/interrupt.h"
 #include "fdaqc/pipeline/run_folder.h"
 #include "plugins/register_builtin.h"
 #include "run_support.h"
@@ -32,6 +33,7 @@ void add_ablate_command(CLI::App& app) {
   static std::string out;
   static bool resume = false;
   static int threads = -1;
+  static bool force = false;
   cmd->add_option("config", config_path, "Ablation config (YAML: base, grid, metrics, plot)")
       ->required()
       ->check(CLI::ExistingFile);
@@ -41,6 +43,7 @@ void add_ablate_command(CLI::App& app) {
                 "redo the others");
   cmd->add_option("--threads", threads, "Worker threads of each variant (0 = all cores)")
       ->check(CLI::Range(0, 1024));
+  cmd->add_flag("--force", force, "Replace the earlier ablation in --out DIR");
   cmd->callback([] {
     const Registries& registries = builtin_registries();
     // The whole grid is checked before anything is written: a bad key leaves no folder.
@@ -52,6 +55,8 @@ void add_ablate_command(CLI::App& app) {
         out.empty() ? std::filesystem::path("runs") /
                           (std::filesystem::path(config_path).stem().string() + "-" + compact_utc())
                     : std::filesystem::path(out);
+    claim_run_folder(request.out, resume, force);
+    install_stop_handlers();
     request.resume = resume;
     request.threads = threads;
     request.provenance.command_line = command_line();

@@ -130,7 +130,9 @@ void add_cluster_command(CLI::App& app) {
                   "Worker threads of the nested leave-one-out (0 = all cores; default: the "
                   "config's threads)")
       ->check(CLI::Range(0, 1024));
+  cmd->add_flag("--force", request.force, "Replace the earlier run in --out DIR");
   cmd->callback([] {
+    claim_run_folder(request.out, false, request.force);
     const LoadedConfig loaded =
         config_path.empty()
             ? parse_run_config("", "<defaults>", std::filesystem::current_path().string(),

@@ -4,6 +4,7 @@
 #include "commands.h"
 #include "fdaqc/core/errors.h"
 #include "fdaqc/core/text.h"
+#include "fdaqc/pipeline/interrupt.h"
 #include "run_support.h"
 
 int main(int argc, char** argv) {
@@ -32,10 +33,16 @@ int main(int argc, char** argv) {
   fdaqc::cli::add_cluster_command(app);
   fdaqc::cli::add_ablate_command(app);
   fdaqc::cli::add_plugins_command(app);
+  fdaqc::cli::add_export_outlines_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // --help and --version exit 0; every usage error exits 1, like any other bad input
+    // (exit codes: README, docs/reliability.md).
+    return app.exit(e) == 0 ? 0 : 1;
+  } catch (const fdaqc::Interrupted& e) {
+    std::cerr << "fdaqc: " << e.what() << "\n";
+    return 130;  // 128 + SIGINT, as shells report a run stopped by Ctrl-C
   } catch (const fdaqc::Error& e) {
     std::cerr << "fdaqc: error: " << e.what() << "\n";
     return 1;

@@ -26,6 +26,7 @@ void add_morph_command(CLI::App& app) {
     std::vector<std::string> sets;
     int steps = 0;  // used only when --steps is given (else morph.steps, default 5)
     bool json = false;
+    bool force = false;
   };
   static Request r;
   cmd->add_option("source", r.source, "Outline file, image, or manifest.csv#id")->required();
@@ -38,7 +39,9 @@ void add_morph_command(CLI::App& app) {
   cmd->add_option("--set", r.sets, "Override a config key, e.g. dataset.n_samples=300")->take_all();
   cmd->add_flag("--json", r.json, "Print the JSON summary");
   cmd->add_option("--out", r.out, "Run folder for meshes, fields and figures")->required();
+  cmd->add_flag("--force", r.force, "Replace the earlier run in --out DIR");
   cmd->callback([] {
+    claim_run_folder(r.out, false, r.force);
     // --steps is checked here rather than by CLI11 so the message names the option and the
     // rule, like every other bad input.
     const bool steps_given = steps_option->count() > 0;

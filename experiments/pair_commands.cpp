@@ -29,6 +29,7 @@ struct PairRequest {
   std::string source, target, config, registrar, out;
   std::vector<std::string> sets;
   bool json = false;
+  bool force = false;
 };
 
 LoadedConfig pair_config(const PairRequest& r) {
@@ -55,7 +56,9 @@ void add_register_command(CLI::App& app) {
       ->take_all();
   cmd->add_flag("--json", r.json, "Print one JSON object");
   cmd->add_option("--out", r.out, "Folder for the correspondence figure and CSV");
+  cmd->add_flag("--force", r.force, "Replace the earlier run in --out DIR");
   cmd->callback([] {
+    if (!r.out.empty()) claim_run_folder(r.out, false, r.force);
     const LoadedConfig loaded = pair_config(r);
     const ResolvedPipeline pipeline = resolve_pipeline(loaded, builtin_registries());
     const int n = loaded.config.dataset.n_samples;
@@ -130,7 +133,9 @@ void add_map_command(CLI::App& app) {
       ->take_all();
   cmd->add_flag("--json", r.json, "Print a JSON summary");
   cmd->add_option("--out", r.out, "Run folder for meshes, fields and figures")->required();
+  cmd->add_flag("--force", r.force, "Replace the earlier run in --out DIR");
   cmd->callback([] {
+    claim_run_folder(r.out, false, r.force);
     const LoadedConfig loaded = pair_config(r);
     const ResolvedPipeline pipeline = resolve_pipeline(loaded, builtin_registries());
     const RunConfig& c = loaded.config;

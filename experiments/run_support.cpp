@@ -6,6 +6,7 @@
 #include "fdaqc/core/errors.h"
 #include "fdaqc/pipeline/analyze.h"
 #include "fdaqc/pipeline/inspect.h"
+#include "fdaqc/pipeline/interrupt.h"
 #include "fdaqc/pipeline/map_task.h"
 #include "fdaqc/pipeline/morph_run.h"
 #include "fdaqc/pipeline/resolve.h"
@@ -25,6 +26,33 @@ void add_run_options(CLI::App* cmd, RunRequest& request) {
       ->take_all();
   cmd->add_option("--threads", request.threads, "Worker threads (0 = all cores)")
       ->check(CLI::Range(0, 1024));
+  cmd->add_flag("--force", request.force,
+                "Replace the earlier run in --out DIR (a non-empty folder is otherwise refused)");
+}
+
+void claim_run_folder(const std::filesystem::path& dir, bool resume, bool force) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (!fs::exists(dir, ec)) return;
+  if (!fs::is_directory(dir, ec))
+    throw ConfigError(dir.string() + ": exists and is not a folder; choose another --out");
+  if (fs::is_empty(dir, ec) || resume) return;
+  const bool run_folder =
+      fs::exists(dir / "provenance.json", ec) || fs::exists(dir / "config.resolved.yaml", ec);
+  if (!force)
+    throw ConfigError(dir.string() + ": the run folder is not empty; add --resume to continue " +
+                      (run_folder ? "its run" : "a run there") +
+                      ", --force to replace it, or choose another --out");
+  if (!run_folder)
+    throw ConfigError(dir.string() +
+                      ": not empty and not an fdaqc run folder (no provenance.json); --force "
+                      "replaces only earlier runs, choose another --out");
+  for (const auto& entry : fs::directory_iterator(dir, ec)) {
+    fs::remove_all(entry.path(), ec);
+    if (ec)
+      throw IOError(entry.path().string() + ": cannot remove it for --force (" + ec.message() +
+                    ")");
+  }
 }
 
 void add_pairwise_options(CLI::App* cmd, RunRequest& request) {
@@ -72,14 +100,18 @@ std::filesystem::path execute_run(const LoadedConfig& loaded_in, const RunReques
   // is touched.
   if (request.resume && loaded.config.task == "analyze" && request.merge_from.empty())
     check_resumable(loaded, pipeline, dir);
+  claim_run_folder(dir, request.resume, request.force);
   RunFolder folder(dir);
-  folder.write_resolved_config(pipeline.resolved);
   Provenance provenance;
+  // Paths in config.resolved.yaml are relative to the run folder, so it can be moved with its
+  // inputs; provenance.json keeps them absolute.
+  folder.write_resolved_config(relocatable_config(pipeline.resolved, dir, &provenance.input_paths));
   provenance.command_line = command_line();
   provenance.seed = loaded.config.seed;
   provenance.threads = threads;
   provenance.extra_dependencies = builtin_plugin_dependency_versions();
   folder.start(provenance);
+  install_stop_handlers();
   try {
     const std::string& task = loaded.config.task;
     if (!request.merge_from.empty()) {
@@ -102,6 +134,15 @@ std::filesystem::path execute_run(const LoadedConfig& loaded_in, const RunReques
     } else {
       throw ConfigError(loaded.file + ": task '" + task + "' is not available yet");
     }
+  } catch (const Interrupted& e) {
+    // The journal holds every finished pair; the folder says so and how to continue.
+    folder.log(std::string("stopped: ") + e.what());
+    try {
+      folder.finish("interrupted");
+    } catch (const std::exception& f) {
+      std::cerr << "fdaqc: warning: " << f.what() << "\n";
+    }
+    throw Interrupted(std::string(e.what()) + " (run folder " + dir.string() + ")");
   } catch (const std::exception& e) {
     // The first error is the one reported; failing to record it (full disk) must not hide it.
     folder.log(std::string("error: ") + e.what());

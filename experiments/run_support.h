@@ -21,6 +21,7 @@ struct RunRequest {
   std::vector<std::string> sets;                  ///< --set key.path=value
   int threads = -1;                               ///< --threads N (-1 = from the config)
   bool resume = false;                            ///< --resume
+  bool force = false;                             ///< --force: replace an earlier run's folder
   std::string shard;                              ///< --shard k/n ("" = everything)
   std::vector<std::filesystem::path> merge_from;  ///< shard folders for `fdaqc merge`
 };
@@ -30,7 +31,14 @@ struct RunRequest {
 std::filesystem::path execute_run(const LoadedConfig& loaded, const RunRequest& request,
                                   const std::string& default_name);
 
-/// Adds --out, --set, --threads to a subcommand.
+/// Refuses to write into `dir` when it holds files, unless `resume` (the run continues there) or
+/// `force` (the folder of an earlier run, recognised by its provenance.json or
+/// config.resolved.yaml, is emptied first; any other non-empty folder is always refused, so a
+/// mistyped --out cannot delete someone's files). Throws ConfigError naming the folder and the
+/// options; call it before anything is written.
+void claim_run_folder(const std::filesystem::path& dir, bool resume, bool force);
+
+/// Adds --out, --set, --threads, --force to a subcommand.
 void add_run_options(CLI::App* cmd, RunRequest& request);
 /// Adds --resume and --shard.
 void add_pairwise_options(CLI::App* cmd, RunRequest& request);

@@ -66,6 +66,7 @@ fdaqc_add_module(pipeline
   SOURCES ablation_columns.cpp ablation_config.cpp ablation_report.cpp ablation_run.cpp
           analyze.cpp cluster_stage.cpp figures.cpp fingerprint.cpp inspect.cpp map_pair.cpp map_task.cpp
           morph_pair.cpp morph_run.cpp pairwise.cpp progress.cpp resolve.cpp run_folder.cpp
+          interrupt.cpp
   PUBLIC config core interfaces morph registry Eigen3::Eigen nlohmann_json::nlohmann_json
          yaml-cpp
   PRIVATE analysis curve io mesh qc viz Threads::Threads PkgConfig::CAIRO PkgConfig::FFTW

@@ -7,6 +7,11 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
-bash scripts/build.sh release
-build/release/experiments/fdaqc run configs/experiments/bee_wings_analysis.yaml --threads 2 --out runs/demo
+# Only the command line: the tests and benchmarks are built by scripts/test.sh.
+bash scripts/build.sh release fdaqc
+# --force: running the demo again replaces runs/demo (a non-empty run folder is otherwise
+# refused).
+build/release/experiments/fdaqc run configs/experiments/bee_wings_analysis.yaml --threads 2 \
+  --out runs/demo --force
 echo "fdaqc demo: results in $(pwd)/runs/demo"
+echo "fdaqc demo: the command line is $(pwd)/build/release/experiments/fdaqc"

@@ -92,6 +92,20 @@ void apply_override(YAML::Node& root, const std::string& assignment) {
     cur.reset(next);
   }
   const bool created = cur.IsMap() && !cur[parts.back()];
+  // A plugin slot switched to another plugin (`--set clusterer.type=spectral`) drops the old
+  // plugin's params from the file: they are options of that plugin, not of the new one. Params
+  // set by other --set options are kept, whatever their order.
+  if (parts.size() > 1 && parts.back() == "type" && cur.IsMap() && cur["params"] &&
+      cur["params"].IsMap() && cur["type"] && cur["type"].IsScalar() && value.IsScalar() &&
+      cur["type"].Scalar() != value.Scalar()) {
+    YAML::Node params = cur["params"];
+    std::vector<std::string> from_file;
+    for (const auto& kv : params)
+      if (config::location(kv.second, "").rfind("--set ", 0) != 0)
+        from_file.push_back(kv.first.as<std::string>());
+    for (const auto& key : from_file) params.remove(key);
+    if (params.size() == 0) cur.remove("params");
+  }
   cur[parts.back()] = value;
   if (created) tag_key(cur, parts.back(), tag);
 }
@@ -114,6 +128,8 @@ LoadedConfig parse_run_config(const std::string& yaml_text, const std::string& f
   loaded.file = file;
   loaded.base_dir = base_dir;
   loaded.config = config::read_options<RunConfig>(root, file, "");
+  // Landmarks that will not be used are neither read nor checked.
+  loaded.config.dataset.loading.use_landmarks = loaded.config.dataset.use_landmarks;
   return loaded;
 }
 

@@ -1,5 +1,7 @@
 #include "fdaqc/io/csv.h"
 
+#include <cctype>
+
 #include "fdaqc/core/errors.h"
 #include "io_util.h"
 
@@ -10,18 +12,49 @@ namespace {
 char detect_delimiter(std::string_view line) {
   // Quoted text may contain anything; look only outside quotes.
   bool in_quotes = false;
-  bool comma = false, tab = false, semicolon = false;
-  for (char c : line) {
+  bool tab = false;
+  int commas = 0, semicolons = 0, decimal_commas = 0;
+  for (size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
     if (c == '"') in_quotes = !in_quotes;
     if (in_quotes) continue;
-    comma |= c == ',';
+    if (c == ',') {
+      ++commas;
+      const bool digit_before = i > 0 && std::isdigit(static_cast<unsigned char>(line[i - 1]));
+      const bool digit_after =
+          i + 1 < line.size() && std::isdigit(static_cast<unsigned char>(line[i + 1]));
+      decimal_commas += digit_before && digit_after;
+    }
     tab |= c == '\t';
-    semicolon |= c == ';';
+    semicolons += c == ';';
   }
-  if (comma) return ',';
+  // The European spreadsheet dialect: ';' between fields, ',' as the decimal mark.
+  if (semicolons > 0 && commas == decimal_commas) return ';';
+  if (commas) return ',';
   if (tab) return '\t';
-  if (semicolon) return ';';
+  if (semicolons) return ';';
   return ' ';
+}
+
+/// "1,5" or "-0,25e3": a number written with a decimal comma.
+bool is_decimal_comma_number(const std::string& f) {
+  const size_t comma = f.find(',');
+  if (comma == std::string::npos || f.find(',', comma + 1) != std::string::npos) return false;
+  std::string dotted = f;
+  dotted[comma] = '.';
+  double v;
+  return comma > 0 && std::isdigit(static_cast<unsigned char>(f[comma - 1])) &&
+         detail::parse_double(dotted, v);
+}
+
+/// R's write.csv writes the row names as a first column with an empty header ("") holding
+/// 1, 2, 3, ...: such a column is dropped, since nothing in it is data.
+void drop_r_row_names(std::vector<std::string>& header, std::vector<CsvRow>& rows) {
+  if (header.size() < 2 || !header[0].empty()) return;
+  for (size_t k = 0; k < rows.size(); ++k)
+    if (rows[k].fields.empty() || rows[k].fields[0] != std::to_string(k + 1)) return;
+  header.erase(header.begin());
+  for (auto& r : rows) r.fields.erase(r.fields.begin());
 }
 
 std::vector<std::string> split_fields(std::string_view line, char delimiter,
@@ -117,6 +150,10 @@ CsvTable parse_csv(std::string_view text, const std::string& name, CsvHeader hea
       delimiter_known = true;
     }
     rows.push_back({line_no, split_fields(t, table.delimiter, name, line_no)});
+    // Outside comma-separated files a comma in a number is a decimal mark (1,5 = 1.5).
+    if (table.delimiter != ',')
+      for (auto& f : rows.back().fields)
+        if (is_decimal_comma_number(f)) f[f.find(',')] = '.';
     if (end == text.size()) break;
   }
   bool first_is_header = false;
@@ -138,6 +175,7 @@ CsvTable parse_csv(std::string_view text, const std::string& name, CsvHeader hea
     table.header = rows[0].fields;
     table.header_line = rows[0].line;
     rows.erase(rows.begin());
+    drop_r_row_names(table.header, rows);
   }
   table.rows = std::move(rows);
   return table;

@@ -1,5 +1,6 @@
 #include "fdaqc/io/dataset.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <map>
@@ -121,9 +122,46 @@ struct Cache {
 };
 
 struct Entry {
-  std::string id, outline, landmarks, label, scale, outline_landmarks;
+  std::string id, outline, landmarks, label, scale, outline_landmarks, preset;
   fs::path base;
+  std::vector<std::pair<std::string, std::string>> covariates;
 };
+
+bool landmark_missing(const Landmarks& lm, Eigen::Index k) {
+  return k < static_cast<Eigen::Index>(lm.missing.size()) && lm.missing[static_cast<size_t>(k)];
+}
+
+/// The outline made of landmarks `idx` of `lm` (dataset.outline.from_landmarks), and the
+/// landmarks that remain.
+ClosedCurve outline_of_landmarks(const Landmarks& lm, const std::vector<int>& idx,
+                                 const std::string& where, Landmarks& remaining) {
+  ClosedCurve curve;
+  curve.points.resize(static_cast<Eigen::Index>(idx.size()), 2);
+  std::vector<bool> used(static_cast<size_t>(lm.size()), false);
+  for (size_t k = 0; k < idx.size(); ++k) {
+    const int i = idx[k];
+    if (i >= lm.size())
+      throw InputError(where + ": dataset.outline.from_landmarks lists landmark index " +
+                       std::to_string(i) + " but the record has " + std::to_string(lm.size()) +
+                       " landmarks (indices are 0-based)");
+    if (landmark_missing(lm, i))
+      throw InputError(where + ": outline landmark index " + std::to_string(i) + " is missing");
+    curve.points.row(static_cast<Eigen::Index>(k)) = lm.points.row(i);
+    used[static_cast<size_t>(i)] = true;
+  }
+  std::vector<Eigen::Index> keep;
+  for (Eigen::Index i = 0; i < lm.size(); ++i)
+    if (!used[static_cast<size_t>(i)]) keep.push_back(i);
+  remaining.points.resize(static_cast<Eigen::Index>(keep.size()), 2);
+  remaining.missing.clear();
+  remaining.names.clear();
+  for (size_t k = 0; k < keep.size(); ++k) {
+    remaining.points.row(static_cast<Eigen::Index>(k)) = lm.points.row(keep[k]);
+    remaining.missing.push_back(landmark_missing(lm, keep[k]));
+    if (!lm.names.empty()) remaining.names.push_back(lm.names[static_cast<size_t>(keep[k])]);
+  }
+  return curve;
+}
 
 template <class T, class Id>
 const T* find_by_id(const std::vector<T>& list, const std::string& id, Id get) {
@@ -137,8 +175,13 @@ Specimen load_entry(const Entry& e, Cache& cache, SpecimenLoadNote& note) {
   Specimen sp;
   sp.id = e.id;
   sp.label = e.label;
+  sp.covariates = e.covariates;
   note.id = e.id;
   if (e.outline.empty()) throw InputError("empty outline column");
+  const std::vector<int> from_landmarks =
+      expand_index_list(o.outline.from_landmarks, "dataset.outline.from_landmarks");
+  // Landmarks of the outline's own record left over when the outline is made of landmarks.
+  std::optional<Landmarks> remaining;
 
   // Outline.
   const Source os = split_source(e.outline, e.base);
@@ -150,10 +193,17 @@ Specimen load_entry(const Entry& e, Cache& cache, SpecimenLoadNote& note) {
   const TpsRecord* outline_record = nullptr;
   double scale = 1.0;
   std::string scale_source = "none";
+  if (!from_landmarks.empty() && ok == Kind::kImage)
+    throw InputError("outline " + detail::quoted(os.text) +
+                     ": dataset.outline.from_landmarks needs a TPS or landmark CSV outline, not "
+                     "an image");
   if (ok == Kind::kImage) {
     if (!os.selector.empty())
       throw InputError("outline " + detail::quoted(os.text) + ": an image takes no #selector");
-    ImageOutline io = outline_from_image(os.path, o.image);
+    ImageOutlineOptions image_options = o.image;
+    // The manifest's preset column: the data says how its images are traced.
+    if (!e.preset.empty() && image_options.preset == "none") image_options.preset = e.preset;
+    ImageOutline io = outline_from_image(os.path, image_options);
     curve = std::move(io.outline);
     frame = io.frame;
     note.image = io.report;
@@ -175,18 +225,35 @@ Specimen load_entry(const Entry& e, Cache& cache, SpecimenLoadNote& note) {
       throw InputError(os.path.string() + ": record index " +
                        std::to_string(outline_record->index) +
                        " has 3-D landmarks (LM3=); planar morphometry needs LM=");
-    if (!outline_record->outlines.empty())
+    if (!from_landmarks.empty()) {
+      remaining.emplace();
+      curve = outline_of_landmarks(
+          outline_record->landmarks, from_landmarks,
+          os.path.string() + ": record index " + std::to_string(outline_record->index), *remaining);
+    } else if (!outline_record->outlines.empty())
       curve.points = outline_record->outlines.front();
     else if (!outline_record->curves.empty())
       curve.points = outline_record->curves.front();
     else
       throw InputError(os.path.string() + ": record index " +
                        std::to_string(outline_record->index) +
-                       " has no OUTLINES= or CURVES= block to use as the outline");
+                       " has no OUTLINES= or CURVES= block to use as the outline (if its LM= "
+                       "block holds the outline as semilandmarks, list their indices in "
+                       "dataset.outline.from_landmarks, e.g. [0, 19-35, 11])");
     if (outline_record->scale_applied) {
       scale = *outline_record->scale;
       scale_source = "tps";
     }
+  } else if (!from_landmarks.empty()) {
+    // A landmark CSV whose landmarks include the outline points.
+    const auto& sets = cache.landmark_sets(os.path);
+    const std::string& sel = os.selector.empty() ? e.id : os.selector;
+    const NamedLandmarks* set = find_by_id(sets, sel, [](auto& x) { return x.id; });
+    if (!set && os.selector.empty() && sets.size() == 1) set = &sets.front();
+    if (!set)
+      throw InputError(os.path.string() + ": no landmarks for specimen " + detail::quoted(sel));
+    remaining.emplace();
+    curve = outline_of_landmarks(set->landmarks, from_landmarks, os.path.string(), *remaining);
   } else if (const auto& efd = cache.efd_records(os.path); !efd.empty()) {
     // An EFD table (io/efd.h): rebuild the outline from the row's descriptors.
     const std::string& sel = os.selector.empty() ? e.id : os.selector;
@@ -204,9 +271,16 @@ Specimen load_entry(const Entry& e, Cache& cache, SpecimenLoadNote& note) {
       shape = &shapes.front();
     else
       shape = find_by_id(shapes, e.id, [](auto& s) { return s.id; });
-    if (!shape)
+    if (!shape) {
+      std::string known;
+      for (size_t k = 0; k < shapes.size() && k < 3; ++k)
+        known += (k ? ", " : "") + detail::quoted(shapes[k].id);
       throw InputError(os.path.string() + ": no shape with id " +
-                       detail::quoted(os.selector.empty() ? e.id : os.selector));
+                       detail::quoted(os.selector.empty() ? e.id : os.selector) +
+                       " (the file has " + std::to_string(shapes.size()) + " shapes: " + known +
+                       (shapes.size() > 3 ? ", ..." : "") +
+                       "; name one with file.csv#id, or check the id column)");
+    }
     curve = shape->curve;
   }
 
@@ -214,7 +288,14 @@ Specimen load_entry(const Entry& e, Cache& cache, SpecimenLoadNote& note) {
   Landmarks lm;
   const std::string lm_where = e.landmarks.empty() ? "landmarks" : "landmarks " + e.landmarks;
   const ImageFrame pixel_frame = frame ? *frame : ImageFrame{};
-  if (detail::iequals(e.landmarks, "identifly")) {
+  if (!o.use_landmarks) {
+    // dataset.use_landmarks: false: the landmarks are not part of the run, so they are neither
+    // read nor checked.
+  } else if (remaining &&
+             (e.landmarks.empty() || split_source(e.landmarks, e.base).path == os.path)) {
+    // The outline's own record: its landmarks that are not outline points.
+    lm = *remaining;
+  } else if (detail::iequals(e.landmarks, "identifly")) {
     if (ok != Kind::kImage)
       throw InputError("landmarks 'identifly' needs an image outline (the outline is " +
                        detail::quoted(os.text) + ")");
@@ -260,8 +341,9 @@ Specimen load_entry(const Entry& e, Cache& cache, SpecimenLoadNote& note) {
                          " has 3-D landmarks (LM3=)");
       if (rec->scale_applied && scale_source != "tps")
         throw InputError(ls.path.string() + ": record index " + std::to_string(rec->index) +
-                         " has SCALE= but the outline is not scaled by it (set tps.apply_scale: "
-                         "false, or give the outline in the same TPS file)");
+                         " has SCALE= but the outline is not scaled by it (set "
+                         "dataset.loading.tps.apply_scale: false, or give the outline in the same "
+                         "TPS file)");
       lm = rec->landmarks;
     } else {
       const auto& sets = cache.landmark_sets(ls.path);
@@ -304,7 +386,7 @@ Specimen load_entry(const Entry& e, Cache& cache, SpecimenLoadNote& note) {
 
   // Landmarks given as outline indices.
   std::vector<int> outline_idx;
-  if (!e.outline_landmarks.empty()) {
+  if (!e.outline_landmarks.empty() && o.use_landmarks) {
     const Source is = split_source(e.outline_landmarks, e.base);
     const auto& sets = cache.index_sets(is.path);
     const std::string key = is.selector.empty() ? e.id : is.selector;
@@ -336,7 +418,21 @@ Specimen load_entry(const Entry& e, Cache& cache, SpecimenLoadNote& note) {
     throw InputError(lm_where + ": " + std::to_string(lm.size()) +
                      " landmarks, more than the limit of " + std::to_string(limit) +
                      " (set FDAQC_MAX_LANDMARKS to raise it)");
-  note.adjustments = check_landmarks(curve, lm, lm_where, o.landmarks);
+  try {
+    note.adjustments = check_landmarks(curve, lm, lm_where, o.landmarks);
+  } catch (const InputError& error) {
+    // Far outside a traced outline, the tracing is the likelier culprit than the landmarks.
+    const std::string what = error.what();
+    if (ok == Kind::kImage && what.find("lies outside the outline") != std::string::npos)
+      throw InputError(
+          what + "; the outline traced from " + os.path.filename().string() +
+          " may be wrong: draw it with fdaqc inspect, and try an image preset (a `preset` "
+          "manifest column or dataset.loading.image.preset: " +
+          std::string(o.image.preset == "none" && e.preset.empty() ? "bee_wing for wing images"
+                                                                   : "another one") +
+          ") or dataset.loading.image.threshold / polarity");
+    throw;
+  }
 
   sp.outline = std::move(curve);
   sp.landmarks = std::move(lm);
@@ -372,32 +468,46 @@ Eigen::Index max_landmarks() {
 }
 
 const std::vector<std::string>& manifest_columns() {
-  static const std::vector<std::string> c = {"id",    "outline", "landmarks",
-                                             "label", "scale",   "outline_landmarks"};
+  static const std::vector<std::string> c = {"id",    "outline", "landmarks",        "label",
+                                             "scale", "preset",  "outline_landmarks"};
   return c;
 }
 
 struct Manifest {
   CsvTable table;
   std::map<std::string, int> column;  ///< manifest column name -> index
+  std::vector<int> covariates;        ///< indices of the other columns
+  int label = -1;                     ///< column of the group label (label_column), -1 = none
 };
 
-Manifest read_manifest(const fs::path& path) {
-  Manifest m{read_csv(path, CsvHeader::kYes), {}};
+Manifest read_manifest(const fs::path& path, const std::string& label_column) {
+  Manifest m{read_csv(path, CsvHeader::kYes), {}, {}, -1};
   const CsvTable& t = m.table;
   if (!t.has_header()) throw InputError(path.string() + ": empty manifest");
+  if (t.delimiter != ',' && t.delimiter != ';' && t.delimiter != '\t')
+    throw InputError(detail::at_line(t.file, t.header_line) +
+                     ": the header has no ',', ';' or tab between its columns (expected e.g. "
+                     "id,outline,landmarks,label)");
   for (size_t c = 0; c < t.header.size(); ++c) {
     const std::string name = detail::lower(t.header[c]);
+    if (name.empty())
+      throw InputError(detail::at_line(t.file, t.header_line) + ": column " +
+                       std::to_string(c + 1) +
+                       " has no name (R's write.csv row names? write the file with row.names = "
+                       "FALSE, or name the column)");
     bool known = false;
     for (const auto& k : manifest_columns()) known |= k == name;
-    if (!known)
-      throw InputError(detail::at_line(t.file, t.header_line) + ": unknown manifest column " +
-                       detail::quoted(t.header[c]) +
-                       " (allowed: " + config::join_choices(manifest_columns()) + ")");
+    if (!known) m.covariates.push_back(static_cast<int>(c));
     if (!m.column.emplace(name, static_cast<int>(c)).second)
       throw InputError(detail::at_line(t.file, t.header_line) + ": column " +
                        detail::quoted(t.header[c]) + " appears twice");
   }
+  if (auto it = m.column.find(detail::lower(label_column)); it != m.column.end())
+    m.label = it->second;
+  else if (!detail::iequals(label_column, "label"))
+    throw InputError(detail::at_line(t.file, t.header_line) + ": dataset.label_column " +
+                     detail::quoted(label_column) + " is not a column of the manifest (columns: " +
+                     config::join_choices(t.header) + ")");
   for (const char* required : {"id", "outline"})
     if (!m.column.count(required))
       throw InputError(detail::at_line(t.file, t.header_line) + ": manifest has no '" + required +
@@ -414,9 +524,13 @@ Entry entry_of(const Manifest& m, const CsvRow& row, const fs::path& base) {
     auto it = m.column.find(name);
     return it == m.column.end() ? std::string() : row.fields[static_cast<size_t>(it->second)];
   };
-  Entry e{get("id"),    get("outline"), get("landmarks"),
-          get("label"), get("scale"),   get("outline_landmarks"),
-          base};
+  Entry e{get("id"),     get("outline"), get("landmarks"),
+          get("label"),  get("scale"),   get("outline_landmarks"),
+          get("preset"), base,           {}};
+  e.label = m.label >= 0 ? row.fields[static_cast<size_t>(m.label)] : std::string();
+  for (int c : m.covariates)
+    e.covariates.emplace_back(m.table.header[static_cast<size_t>(c)],
+                              row.fields[static_cast<size_t>(c)]);
   if (e.id.empty()) throw InputError(m.table.where(row) + ": empty id");
   return e;
 }
@@ -433,6 +547,38 @@ std::string prefix_of(const CsvTable& t, const CsvRow& row, const std::string& i
 }
 
 }  // namespace
+
+std::vector<int> expand_index_list(const std::vector<std::string>& entries,
+                                   const std::string& key) {
+  std::vector<int> out;
+  auto index = [&](const std::string& text, const std::string& entry) {
+    double v = 0.0;
+    if (!detail::parse_double(text, v) || v < 0 || v != std::floor(v) || v > 1e7)
+      throw ConfigError(key + ": " + detail::quoted(entry) +
+                        " is not a 0-based index or a range a-b (e.g. [0, 19-35, 11])");
+    return static_cast<int>(v);
+  };
+  for (const std::string& raw : entries) {
+    const std::string entry(detail::trim(raw));
+    const size_t dash = entry.find('-', 1);
+    if (dash == std::string::npos) {
+      out.push_back(index(entry, entry));
+      continue;
+    }
+    const int a = index(std::string(detail::trim(entry.substr(0, dash))), entry);
+    const int b = index(std::string(detail::trim(entry.substr(dash + 1))), entry);
+    if (b < a)
+      throw ConfigError(key + ": range " + detail::quoted(entry) + " runs backwards (write " +
+                        std::to_string(b) + "-" + std::to_string(a) + " and reverse the order)");
+    for (int i = a; i <= b; ++i) out.push_back(i);
+  }
+  std::vector<int> sorted = out;
+  std::sort(sorted.begin(), sorted.end());
+  for (size_t k = 1; k < sorted.size(); ++k)
+    if (sorted[k] == sorted[k - 1])
+      throw ConfigError(key + ": landmark index " + std::to_string(sorted[k]) + " is listed twice");
+  return out;
+}
 
 std::string SpecimenLoadNote::summary() const {
   std::ostringstream s;
@@ -458,7 +604,7 @@ std::vector<std::string> DatasetReport::lines() const {
 std::vector<Specimen> load_dataset(const fs::path& manifest, const DatasetOptions& options,
                                    DatasetReport* report) {
   config::validate_options(options);
-  const Manifest m = read_manifest(manifest);
+  const Manifest m = read_manifest(manifest, options.label_column);
   if (m.table.rows.empty()) throw InputError(manifest.string() + ": manifest has no specimens");
   const fs::path base = manifest.parent_path();
   Cache cache{options, {}, {}, {}, {}, {}, {}};
@@ -509,8 +655,9 @@ std::vector<Specimen> load_dataset(const fs::path& manifest, const DatasetOption
                        std::to_string(out[*scaled].scale) + " per pixel (" +
                        notes[*scaled].scale_source + ") but specimen '" + out[*unscaled].id +
                        "' (line " + std::to_string(lines[*unscaled]) +
-                       ") has none; give a scale for every row, or set image_resolution: "
-                       "ignore, or mixed_units: allow");
+                       ") has none; give a scale for every row, or set "
+                       "dataset.loading.image_resolution: ignore, or dataset.loading.mixed_units: "
+                       "allow");
   }
   if (report) {
     report->manifest = manifest.string();
@@ -531,7 +678,7 @@ Specimen load_specimen(const std::string& spec, const DatasetOptions& options,
       throw InputError(s.path.string() +
                        ": a manifest holds many specimens; name one "
                        "(manifest.csv#id)");
-    const Manifest m = read_manifest(s.path);
+    const Manifest m = read_manifest(s.path, options.label_column);
     for (const CsvRow& row : m.table.rows) {
       const Entry e = entry_of(m, row, s.path.parent_path());
       if (e.id != s.selector) continue;

@@ -153,12 +153,24 @@ ImageOutlineOptions bee_wing_outline_options() {
   return o;
 }
 
+ImageOutlineOptions leaf_scan_outline_options() {
+  ImageOutlineOptions o;
+  o.preset = "leaf_scan";
+  // Opening by 3 px removes thin petioles: at 200 samples their two sides would cross.
+  o.open_radius = 3;
+  return o;
+}
+
 ImageOutlineOptions ImageOutlineOptions::resolved() const {
   ImageOutlineOptions r = *this;
   if (preset == "none") return r;
-  if (preset != "bee_wing") throw ConfigError("preset: unknown value '" + preset + "'");
+  if (preset != "bee_wing" && preset != "leaf_scan")
+    throw ConfigError("preset: unknown value '" + preset +
+                      "'; valid choices: bee_wing, "
+                      "leaf_scan, none");
   const ImageOutlineOptions d;
-  const ImageOutlineOptions p = bee_wing_outline_options();
+  const ImageOutlineOptions p =
+      preset == "bee_wing" ? bee_wing_outline_options() : leaf_scan_outline_options();
   take_preset(r.threshold, d.threshold, p.threshold);
   take_preset(r.threshold_value, d.threshold_value, p.threshold_value);
   take_preset(r.polarity, d.polarity, p.polarity);

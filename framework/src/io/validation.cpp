@@ -121,11 +121,24 @@ std::vector<LandmarkAdjustment> check_landmarks(const ClosedCurve& outline, Land
                      std::to_string(poly.rows()) + " points");
   const bool ccw = signed_area(outline) > 0.0;
   const double d_min = options.min_boundary_distance;
+  // "On the outline": outside by at most this much (a landmark digitised onto the margin lies
+  // on either side of the polygon by rounding alone).
+  const double tolerance =
+      std::max(options.outline_tolerance * perimeter(outline), options.max_outside_distance);
+  // Where move_inside puts a landmark: at least this far inside.
+  const double length = perimeter(outline);
+  const double inward_distance = d_min > 0.0 ? d_min : options.outline_tolerance * length;
+  // Closer than this inside counts as on the outline too (rounding of a point on an edge).
+  const double on_edge = 1e-9 * length;
+  const std::string fix =
+      " (set dataset.loading.landmarks.near_boundary to move_inside or boundary to accept it)";
   for (Eigen::Index k = 0; k < landmarks.size(); ++k) {
     const std::string name = what + ": " + landmark_name(landmarks, k);
     if (is_missing(landmarks, k)) {
       if (options.missing == "error")
-        throw InputError(name + " is missing (set landmarks.missing: allow to accept it)");
+        throw InputError(name +
+                         " is missing (set dataset.loading.landmarks.missing: allow to accept "
+                         "it, or dataset.use_landmarks: false to map without landmarks)");
       continue;
     }
     const Vec2 p = landmarks.points.row(k).transpose();
@@ -133,17 +146,18 @@ std::vector<LandmarkAdjustment> check_landmarks(const ClosedCurve& outline, Land
     const Nearest near = nearest_on_outline(poly, p);
     const bool in = inside(poly, p);
     const double signed_d = in ? near.distance : -near.distance;
-    if (in && near.distance >= d_min && !(d_min == 0.0 && near.distance == 0.0)) continue;
-    if (!in && near.distance > options.max_outside_distance)
+    if (in && near.distance >= d_min && near.distance > on_edge) continue;
+    if (!in && near.distance > tolerance)
       throw InputError(name + " at " + point(p) + " lies outside the outline (" +
-                       fmt(near.distance) + " from it)");
+                       fmt(near.distance) + " from it, more than the tolerance " + fmt(tolerance) +
+                       " = dataset.loading.landmarks.outline_tolerance " +
+                       fmt(options.outline_tolerance) + " of the perimeter)");
     if (options.near_boundary == "error") {
-      if (!in)
-        throw InputError(name + " at " + point(p) + " lies outside the outline (" +
-                         fmt(near.distance) + " from it)");
+      if (!in || near.distance <= on_edge)
+        throw InputError(name + " at " + point(p) + " lies on the outline (" + fmt(near.distance) +
+                         " outside it)" + fix);
       throw InputError(name + " at " + point(p) + " is " + fmt(near.distance) +
-                       " from the outline, closer than min_boundary_distance " + fmt(d_min) +
-                       " (set landmarks.near_boundary to boundary or move_inside)");
+                       " from the outline, closer than min_boundary_distance " + fmt(d_min) + fix);
     }
     LandmarkAdjustment change;
     change.landmark = static_cast<int>(k);
@@ -161,18 +175,21 @@ std::vector<LandmarkAdjustment> check_landmarks(const ClosedCurve& outline, Land
       Vec2 t = (b - a).normalized();
       Vec2 inward = ccw ? Vec2(-t.y(), t.x()) : Vec2(t.y(), -t.x());
       bool ok = false;
+      const double target = std::max(inward_distance, 1e-9 * (1.0 + p.norm()));
       for (double f : {1.0, 1.5, 2.0, 3.0}) {
-        const Vec2 q = near.point + inward * (f * std::max(d_min, 1e-9 * (1.0 + p.norm())));
+        const Vec2 q = near.point + inward * (f * target);
         const Nearest nq = nearest_on_outline(poly, q);
-        if (inside(poly, q) && nq.distance >= d_min * (1.0 - 1e-9)) {
+        if (inside(poly, q) && nq.distance >= target * (1.0 - 1e-9)) {
           change.after = q;
           ok = true;
           break;
         }
       }
       if (!ok)
-        throw InputError(name + " at " + point(p) + " cannot be moved to " + fmt(d_min) +
-                         " inside the outline (the shape is too thin there)");
+        throw InputError(name + " at " + point(p) + " cannot be moved to " + fmt(target) +
+                         " inside the outline (the shape is too thin there; set "
+                         "dataset.loading.landmarks.near_boundary: boundary to keep it on the "
+                         "outline)");
     }
     landmarks.points.row(k) = change.after.transpose();
     changes.push_back(change);

@@ -16,6 +16,7 @@
 #include "fdaqc/core/stopwatch.h"
 #include "fdaqc/pipeline/ablation.h"
 #include "fdaqc/pipeline/analyze.h"
+#include "fdaqc/pipeline/interrupt.h"
 #include "fdaqc/pipeline/map_task.h"
 #include "fdaqc/pipeline/resolve.h"
 
@@ -144,6 +145,11 @@ void run_variant(const AblationConfig& c, const AblationRequest& request,
     }
     row.ok = true;
     folder.finish("success");
+  } catch (const Interrupted& e) {
+    // Ctrl-C: not a failed variant. The ablation stops; --resume redoes this variant.
+    folder.log(std::string("stopped: ") + e.what());
+    folder.finish("interrupted");
+    throw;
   } catch (const std::exception& e) {
     row.time_ms = ms_since(start);
     row.ok = false;
@@ -170,6 +176,14 @@ AblationResult run_ablation(const AblationConfig& c, const Registries& registrie
     if (!request.quiet) std::cerr << "ablate: " << line << "\n";
   };
   for (const auto& v : variants) {
+    if (stop_requested()) {
+      top.log("interrupted by " + stop_signal_name() + "; continue with --resume");
+      top.finish("interrupted");
+      throw Interrupted(
+          "interrupted by " + stop_signal_name() + " after " + std::to_string(result.rows.size()) +
+          " of " + std::to_string(variants.size()) +
+          " variants; continue with fdaqc ablate ... --resume --out " + request.out.string());
+    }
     AblationRow row;
     row.index = v.index;
     row.name = v.name;
@@ -198,7 +212,15 @@ AblationResult run_ablation(const AblationConfig& c, const Registries& registrie
       row.reason = s.config_problem;
       row.metrics.assign(c.metrics.size(), "");
     } else {
-      run_variant(c, request, s.loaded, s.pipeline, dir, row);
+      try {
+        run_variant(c, request, s.loaded, s.pipeline, dir, row);
+      } catch (const Interrupted& e) {
+        top.log(std::string("stopped in variant ") + v.name + ": " + e.what());
+        top.finish("interrupted");
+        throw Interrupted(std::string(e.what()) + " (variant " + v.name +
+                          "; continue the ablation with --resume --out " + request.out.string() +
+                          ")");
+      }
     }
     write_file_atomic(dir / "variant.json", row_to_json(c, row, s.resolved_text).dump(2) + "\n");
     if (!row.ok) ++result.failed;

@@ -181,8 +181,10 @@ RunFingerprint make_run_fingerprint(const YAML::Node& resolved,
     for (const char* key : {"threads", "task", "analysis", "clusterer", "inspect", "map", "morph"})
       f.config.erase(key);
     // The dataset is compared by content (ids and hashes), not by where its manifest lies.
-    if (f.config.contains("dataset") && f.config["dataset"].is_object())
+    if (f.config.contains("dataset") && f.config["dataset"].is_object()) {
       f.config["dataset"].erase("manifest");
+      f.config["dataset"].erase("label_column");  // labels are used only after the pairs
+    }
   }
   for (const auto& s : specimens) f.specimens.emplace_back(s.id, specimen_content_hash(s));
   return f;

@@ -22,7 +22,12 @@ void run_inspect(const LoadedConfig& loaded, RunFolder& folder) {
   for (const auto& line : report.lines()) folder.log(line);
   std::ostringstream csv;
   csv.precision(10);
-  csv << "index,id,label,source,outline_points,landmarks,area,perimeter,reversed,scale\n";
+  csv << "index,id,label,source,outline_points,landmarks,area,perimeter,reversed,scale";
+  // The manifest's covariates (sex, side, site, ...) follow, by name.
+  if (!specimens.empty())
+    for (const auto& [name, value] : specimens.front().covariates)
+      csv << "," << io::csv_field(name);
+  csv << "\n";
   std::vector<std::string> ids;
   for (const auto& s : specimens) ids.push_back(s.id);
   const std::vector<std::string> names = safe_file_names(ids, manifest);
@@ -34,7 +39,9 @@ void run_inspect(const LoadedConfig& loaded, RunFolder& folder) {
     csv << k << "," << io::csv_field(s.id) << "," << io::csv_field(s.label) << ","
         << io::csv_field(s.source) << "," << s.outline.size() << "," << s.landmarks.size() << ","
         << signed_area(s.outline) << "," << perimeter(s.outline) << ","
-        << (s.outline_reversed ? "true" : "false") << "," << s.scale << "\n";
+        << (s.outline_reversed ? "true" : "false") << "," << s.scale;
+    for (const auto& [name, value] : s.covariates) csv << "," << io::csv_field(value);
+    csv << "\n";
     progress.advance();
   }
   progress.finish();

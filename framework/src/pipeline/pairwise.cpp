@@ -21,6 +21,7 @@
 #include "fdaqc/core/record_io.h"
 #include "fdaqc/core/stopwatch.h"
 #include "fdaqc/pipeline/fingerprint.h"
+#include "fdaqc/pipeline/interrupt.h"
 #include "fdaqc/pipeline/progress.h"
 #include "fdaqc/pipeline/run_folder.h"
 
@@ -94,6 +95,17 @@ void parallel_for(int count, int threads, F&& work) {
   if (first_error) std::rethrow_exception(first_error);
 }
 
+[[noreturn]] void throw_interrupted(long computed, long todo, const PairwiseOptions& options,
+                                    RunFolder* folder) {
+  std::string what = "interrupted by " + stop_signal_name() + " after " + std::to_string(computed) +
+                     " of " + std::to_string(todo) + " pairs";
+  if (!options.journal.empty())
+    what += "; the finished pairs are in " + options.journal.filename().string() +
+            ", continue with --resume";
+  if (folder) folder->log(what);
+  throw Interrupted(what);
+}
+
 }  // namespace
 
 PairwiseResult run_pairwise(const std::vector<Specimen>& specimens,
@@ -158,6 +170,12 @@ PairwiseResult run_pairwise(const std::vector<Specimen>& specimens,
                       options.use_landmarks);
   });
   result.shape_prep_ms = ms_since(prep_start);
+  if (stop_requested()) throw_interrupted(0, todo, options, folder);
+  // The rate (and ETA) counts only the pairs computed from here; kept pairs count as done.
+  long kept = 0;
+  for (const auto& [i, j] : done) kept += options.shard.owns_source(i) ? 1 : 0;
+  if (progress) progress->begin(kept);
+  std::atomic<long> computed{0};
 
   std::mutex journal_mutex;
   std::ofstream journal;
@@ -173,7 +191,8 @@ PairwiseResult run_pairwise(const std::vector<Specimen>& specimens,
     const PreparedShape& source = shapes[static_cast<size_t>(i)];
     LbsSystems systems = make_lbs_systems(source, *pipeline.beltrami_solver);
     for (int j = 0; j < n; ++j) {
-      if (journal_failed) return;  // the run fails with the first write error
+      if (journal_failed) return;    // the run fails with the first write error
+      if (stop_requested()) return;  // SIGINT/SIGTERM: the pairs written so far are kept
       if (j == i || done.count({i, j})) continue;
       PairRecord r;
       r.i = i;
@@ -218,9 +237,15 @@ PairwiseResult run_pairwise(const std::vector<Specimen>& specimens,
           folder->log("pair " + source.specimen->id + " -> " +
                       specimens[static_cast<size_t>(j)].id + " failed: " + r.error);
       }
+      ++computed;
       if (progress) progress->advance();
     }
   });
+  if (stop_requested()) {
+    journal.close();  // every finished pair is in the journal (flushed per record)
+    if (progress) progress->finish();
+    throw_interrupted(computed.load(), todo, options, folder);
+  }
   std::sort(records.begin(), records.end(), [](const PairRecord& a, const PairRecord& b) {
     return std::tie(a.i, a.j) < std::tie(b.i, b.j);
   });

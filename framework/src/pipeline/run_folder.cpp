@@ -66,13 +66,46 @@ std::filesystem::path RunFolder::file(const std::string& relative) const {
   return p;
 }
 
+YAML::Node relocatable_config(const YAML::Node& resolved, const std::filesystem::path& dir,
+                              std::vector<std::pair<std::string, std::string>>* absolute) {
+  namespace fs = std::filesystem;
+  YAML::Node out = YAML::Clone(resolved);
+  std::error_code ec;
+  const fs::path base = fs::weakly_canonical(fs::absolute(dir), ec);
+  auto relocate = [&](const char* section, const char* key) {
+    if (!out[section] || !out[section].IsMap() || !out[section][key] ||
+        !out[section][key].IsScalar())
+      return;
+    const std::string value = out[section][key].as<std::string>();
+    if (value.empty()) return;
+    // `file#selector`: only the file part is a path (a '#' inside an existing name is kept).
+    std::string file = value, selector;
+    const size_t hash = value.rfind('#');
+    if (hash != std::string::npos && !fs::exists(value, ec)) {
+      file = value.substr(0, hash);
+      selector = value.substr(hash);
+    }
+    const fs::path p(file);
+    if (!p.is_absolute() || !fs::exists(p, ec)) return;  // a specimen id, or not a file
+    const fs::path rel = fs::weakly_canonical(p, ec).lexically_relative(base);
+    if (rel.empty()) return;
+    out[section][key] = rel.generic_string() + selector;
+    if (absolute) absolute->emplace_back(std::string(section) + "." + key, value);
+  };
+  relocate("dataset", "manifest");
+  relocate("map", "source");
+  relocate("map", "target");
+  return out;
+}
+
 void RunFolder::write_resolved_config(const YAML::Node& resolved) const {
   YAML::Emitter e;
   e << resolved;
   write_file_atomic(dir_ / "config.resolved.yaml",
                     "# Resolved fdaqc config: every default filled in. Feed it back with\n"
                     "#   fdaqc run config.resolved.yaml\n"
-                    "# to reproduce this run.\n" +
+                    "# to reproduce this run. Paths are relative to this folder (the absolute\n"
+                    "# ones are in provenance.json).\n" +
                         std::string(e.c_str()) + "\n");
 }
 
@@ -105,6 +138,9 @@ void RunFolder::write_provenance(const std::string& status) const {
   for (const auto& [k, v] : provenance_.extra_dependencies) deps[k] = v;
   j["dependencies"] = deps;
   j["command_line"] = provenance_.command_line;
+  nlohmann::json inputs = nlohmann::json::object();
+  for (const auto& [k, v] : provenance_.input_paths) inputs[k] = v;
+  j["input_paths"] = inputs;
   j["seed"] = provenance_.seed;
   j["threads"] = provenance_.threads;
   j["hardware_threads"] = std::thread::hardware_concurrency();

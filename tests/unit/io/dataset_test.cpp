@@ -149,9 +149,22 @@ TEST_CASE("manifest: errors name the manifest, the line and the specimen", "[io]
   };
   CHECK_THAT(msg("id,outline\nc,c.csv\nc,c.csv\n"),
              Contains("m.csv:3") && Contains("duplicate id 'c'") && Contains("first at line 2"));
-  CHECK_THAT(
-      msg("id,outline,colour\nc,c.csv,red\n"),
-      Contains("m.csv:1") && Contains("unknown manifest column 'colour'") && Contains("allowed:"));
+  // Other columns are covariates (below); an unnamed one is an error that names the R fix.
+  CHECK_THAT(msg(",id,outline\nx,c,c.csv\n"),
+             Contains("m.csv:1: column 1 has no name") && Contains("row.names = FALSE"));
+  {
+    const auto m = write_text(dir.path(), "cov.csv", "id,outline,colour,site\nc,c.csv,red,north\n");
+    const auto specimens = load_dataset(m);
+    REQUIRE(specimens.size() == 1);
+    using Pair = std::pair<std::string, std::string>;
+    CHECK(specimens[0].covariates == std::vector<Pair>{{"colour", "red"}, {"site", "north"}});
+    DatasetOptions by_site;
+    by_site.label_column = "site";
+    CHECK(load_dataset(m, by_site)[0].label == "north");
+    by_site.label_column = "colony";
+    CHECK_THROWS_WITH(load_dataset(m, by_site),
+                      Contains("dataset.label_column 'colony' is not a column"));
+  }
   CHECK_THAT(msg("id,label\nc,x\n"), Contains("m.csv:1") && Contains("no 'outline' column"));
   CHECK_THAT(msg("id,outline\n"), Contains("m.csv") && Contains("no specimens"));
   CHECK_THAT(msg("id,outline\n,c.csv\n"), Contains("m.csv:2") && Contains("empty id"));

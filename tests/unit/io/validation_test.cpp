@@ -71,6 +71,7 @@ TEST_CASE("landmarks: inside, outside, near the boundary", "[io]") {
                  Contains("2 from it"));
 
   LandmarkCheckOptions near;
+  near.near_boundary = "error";
   near.min_boundary_distance = 1.0;
   Landmarks close = make({Vec2(5, 5), Vec2(5, 0.4)});
   CHECK_THAT(message_of<InputError>([&] { check_landmarks(sq, close, "spec B", near); }),
@@ -108,6 +109,40 @@ TEST_CASE("landmarks: inside, outside, near the boundary", "[io]") {
   Landmarks thin = make({Vec2(5, 5)});
   CHECK_THAT(message_of<InputError>([&] { check_landmarks(sq, thin, "spec D", near); }),
              Contains("spec D: landmark index 0") && Contains("cannot be moved"));
+}
+
+TEST_CASE("landmarks on the outline are moved inside by the stated rule, not refused", "[io]") {
+  const ClosedCurve sq = square(10.0);  // perimeter 40: the tolerance is 0.0025 * 40 = 0.1
+  // Exactly on an edge, exactly on a vertex, and 0.05 outside (rounding of a margin landmark).
+  Landmarks on = make({Vec2(5, 0), Vec2(10, 10), Vec2(5, -0.05), Vec2(5, 5)});
+  const auto changes = check_landmarks(sq, on, "wing");
+  REQUIRE(changes.size() == 3);
+  for (int k = 0; k < 3; ++k) {
+    CHECK(changes[static_cast<size_t>(k)].action == "move_inside");
+    // Moved to the tolerance distance (0.1) inside, along the inward normal.
+    CHECK(signed_distance_to_outline(sq, on.points.row(k).transpose()) >= 0.1 - 1e-9);
+  }
+  CHECK(on.points(0, 0) == Approx(5.0));
+  CHECK(on.points(0, 1) == Approx(0.1));
+  CHECK(on.points(2, 1) == Approx(0.1));
+  CHECK(on.points(3, 0) == 5.0);  // an interior landmark is not touched
+  CHECK(on.points(3, 1) == 5.0);
+  // Beyond the tolerance it is an error that names the option.
+  Landmarks out = make({Vec2(5, -0.2)});
+  CHECK_THAT(
+      message_of<InputError>([&] { check_landmarks(sq, out, "wing"); }),
+      Contains("outside the outline") && Contains("dataset.loading.landmarks.outline_tolerance"));
+  // "boundary" keeps it on the outline; "error" refuses it, naming the key that accepts it.
+  LandmarkCheckOptions keep;
+  keep.near_boundary = "boundary";
+  Landmarks kept = make({Vec2(5, 0)});
+  REQUIRE(check_landmarks(sq, kept, "wing", keep).size() == 1);
+  CHECK(kept.points(0, 1) == Approx(0.0).margin(1e-12));
+  keep.near_boundary = "error";
+  Landmarks refused = make({Vec2(5, 0)});
+  CHECK_THAT(
+      message_of<InputError>([&] { check_landmarks(sq, refused, "wing", keep); }),
+      Contains("lies on the outline") && Contains("dataset.loading.landmarks.near_boundary"));
 }
 
 TEST_CASE("landmarks: missing, non-finite, duplicates", "[io]") {

@@ -30,6 +30,9 @@ struct DatasetConfig {
     v.field("use_landmarks", use_landmarks,
             "use interior landmarks as hard constraints of the QC map when present");
     v.field("loading", loading, "how outlines and landmarks are read");
+    v.field("outline", loading.outline, "outline from landmark indices (TPS or landmark CSV)");
+    v.field("label_column", loading.label_column,
+            "manifest column used as the group label (PERMANOVA, scores, figures)");
   }
 };
 

@@ -2,6 +2,7 @@
 // One specimen of a collection: its outline, optional landmarks, label and where it came from.
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "fdaqc/core/closed_curve.h"
@@ -27,6 +28,8 @@ struct Specimen {
   Landmarks landmarks;           ///< interior landmarks (may be empty)
   std::vector<int> outline_landmark_indices;  ///< landmarks given as outline indices (0-based)
   double scale = 1.0;            ///< units per pixel already applied (TPS SCALE=, pixel size)
+  /// Manifest columns other than the reserved ones (sex, side, site, ...), in column order.
+  std::vector<std::pair<std::string, std::string>> covariates;
   std::optional<ImageFrame> frame;
 };
 

@@ -38,10 +38,14 @@ struct CsvTable {
   std::string where(const CsvRow& row) const;
 };
 
-/// Parses delimited text. The delimiter is detected from the first data line: ',' if it has
-/// one, else tab, else ';', else runs of blanks. Fields may be double-quoted ("" escapes a
-/// quote). A UTF-8 BOM and CR line ends are accepted. Lines that are blank or start with '#'
-/// are skipped.
+/// Parses delimited text. The delimiter is detected from the first data line: ';' if it has one
+/// and every comma in it sits between two digits (the European spreadsheet dialect, with a
+/// decimal comma), else ',' if it has one, else tab, else ';', else runs of blanks. In files not
+/// separated by commas, a field that is a number with a decimal comma ("1,5") is read as that
+/// number ("1.5"). Fields may be double-quoted ("" escapes a quote). A UTF-8 BOM and CR line
+/// ends are accepted. Lines that are blank or start with '#' are skipped. A first column with
+/// an empty header holding 1, 2, 3, ... (the row names R's write.csv writes by default) is
+/// dropped.
 ///
 /// Header detection (kAuto): with two or more rows, the first row is a header iff some column
 /// holds a non-number in row 1 and a number in row 2 (so `spec1,1.5,2` followed by

@@ -1,10 +1,12 @@
 #pragma once
 // Dataset manifests (docs/method.md §2, §7): a CSV with a header naming the columns
 //
-//   id,outline,landmarks,label,scale,outline_landmarks
+//   id,outline,landmarks,label,scale,outline_landmarks,preset
 //
-// `id` and `outline` are required, the others optional (the column order is free; other
-// columns are errors). Paths are relative to the manifest's folder.
+// `id` and `outline` are required, the others optional (the column order is free). Any other
+// column (sex, side, site, ...) is a covariate: kept with the specimen by name, written to the
+// inspect table, and usable as the group label (DatasetOptions::label_column). Paths are
+// relative to the manifest's folder.
 // - outline: an image (png, jpg, tif, ...), an outline CSV (`file.csv` or `file.csv#shape_id`),
 //   or a TPS record (`file.tps#ID` or `file.tps#index`, using its first OUTLINES= block, else
 //   its first CURVES= block), or one row of an elliptic Fourier descriptor table
@@ -21,6 +23,13 @@
 //   error together with a TPS record that has its own SCALE=.
 // - outline_landmarks: landmarks given as outline point indices (`file.csv[#id]`, see
 //   read_outline_landmark_indices_csv()), 0-based indices into the outline as read.
+// - preset: the image preset of the row's image outline (e.g. `bee_wing`, `leaf_scan`), so the
+//   data names how it is traced and no command needs to know; a preset set in the config wins.
+//
+// With OutlineFromLandmarks (dataset.outline.from_landmarks), the outline is made of listed
+// landmarks of the outline source (a TPS record's LM= block, or a landmark CSV), in the listed
+// order: tpsDig files that digitise the outline as semilandmarks. The other landmarks of that
+// record stay the specimen's landmarks.
 //
 // Every specimen comes back with a counter-clockwise outline (reversed by signed area when
 // needed, outline landmark indices re-mapped, outline_reversed set), y-up coordinates, the
@@ -39,6 +48,24 @@
 #include "fdaqc/io/validation.h"
 
 namespace fdaqc::io {
+
+/// dataset.outline: where the outline comes from when it is not a block or file of its own.
+struct OutlineFromLandmarks {
+  // 0-based landmark indices (or inclusive ranges "a-b") of the outline, in order around it,
+  // e.g. [0, 19-35, 11]. Empty: the outline is read as usual.
+  std::vector<std::string> from_landmarks;
+  template <class V>
+  void visit(V& v) {
+    v.field("from_landmarks", from_landmarks,
+            "outline = these 0-based landmark indices or ranges a-b, in order (TPS LM= / "
+            "landmark CSV)");
+  }
+};
+
+/// The indices of OutlineFromLandmarks::from_landmarks with the ranges expanded. Throws
+/// ConfigError naming `key` for an entry that is not an index or a range a-b (a <= b), and for
+/// an index listed twice.
+std::vector<int> expand_index_list(const std::vector<std::string>& entries, const std::string& key);
 
 struct DatasetOptions {
   // Image -> outline extraction (threshold, morphology, smoothing, preset).
@@ -59,6 +86,11 @@ struct DatasetOptions {
   // "error": refuse a dataset in which some specimens carry a scale (manifest, TPS SCALE=,
   // image resolution) and others do not, since their units would differ; "allow".
   std::string mixed_units = "error";
+  // Set by the run config (dataset.outline, dataset.label_column, dataset.use_landmarks), not
+  // under dataset.loading:
+  OutlineFromLandmarks outline;        ///< outline from landmark indices
+  std::string label_column = "label";  ///< the manifest column that is the group label
+  bool use_landmarks = true;           ///< false: landmarks are neither read nor checked
 
   template <class V>
   void visit(V& v) {

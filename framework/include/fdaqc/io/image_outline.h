@@ -17,8 +17,10 @@ namespace fdaqc::io {
 struct ImageOutlineOptions {
   // Named set of tuned values applied by resolved(): "none", or "bee_wing" for transmitted-light
   // honey bee forewing images (IdentiFly/DrawWing `.dw.png`: a light-grey wing on a lighter,
-  // sometimes saturated background, with debris and body parts nearby). Fields set to a value
-  // other than their default keep that value.
+  // sometimes saturated background, with debris and body parts nearby), or "leaf_scan" for
+  // scanned leaves with thin petioles (the Kew leaves: an opening of 3 px). Fields set to a
+  // value other than their default keep that value. A manifest's `preset` column names the
+  // preset of its images (io/dataset.h).
   std::string preset = "none";
   // "otsu" (default; right for binary and two-level images), "triangle" (Zack's method; right
   // when a large background peak dominates, e.g. a faint membrane on a bright background), or
@@ -61,7 +63,7 @@ struct ImageOutlineOptions {
 
   template <class V>
   void visit(V& v) {
-    v.choice("preset", preset, "tuned value set applied first", {"none", "bee_wing"});
+    v.choice("preset", preset, "tuned value set applied first", {"none", "bee_wing", "leaf_scan"});
     v.choice("threshold", threshold, "threshold method", {"otsu", "triangle", "fixed"});
     v.field("threshold_value", threshold_value, "grey level for threshold=fixed",
             config::Range{0.0, 255.0});
@@ -92,6 +94,8 @@ struct ImageOutlineOptions {
 /// close 2, open 5 without restore, smooth 40,
 /// contour sigma 2), as documented in docs/data.md.
 ImageOutlineOptions bee_wing_outline_options();
+/// The leaf_scan preset's values (an opening of 3 px against thin petioles).
+ImageOutlineOptions leaf_scan_outline_options();
 
 /// What the extraction did, for the run log (docs/method.md §2).
 struct ImageOutlineReport {

@@ -23,11 +23,17 @@ struct LandmarkCheckOptions {
   // A landmark closer than this to the outline (in specimen units) counts as "near the
   // boundary" (docs/method.md: half a mesh edge; the pipeline sets it once the mesh size is known).
   double min_boundary_distance = 0.0;
-  // What to do with a landmark near the boundary, or outside by at most max_outside_distance:
-  // "error", "boundary" (snap it onto the outline: it becomes a boundary landmark), or
-  // "move_inside" (move it inward to min_boundary_distance from the outline).
-  std::string near_boundary = "error";
-  // A landmark outside the outline by more than this is an error whatever near_boundary says.
+  // What to do with a landmark on the outline (digitised onto the margin), outside it by at most
+  // outline_tolerance, or nearer than min_boundary_distance: "move_inside" (the default: moved
+  // inward along the outline's normal to max(min_boundary_distance, outline_tolerance) from it,
+  // so that it stays an interior constraint of the map), "boundary" (snapped onto the outline: a
+  // boundary landmark), or "error".
+  std::string near_boundary = "move_inside";
+  // How far outside the outline a landmark may lie and still count as on it, as a fraction of
+  // the outline's perimeter (0.0025 = half a boundary sample spacing at 200 samples). Further
+  // outside is an error whatever near_boundary says (unless max_outside_distance is larger).
+  double outline_tolerance = 0.0025;
+  // The same limit in specimen units; the larger of the two applies.
   double max_outside_distance = 0.0;
   // Two landmarks closer than this are duplicates (0 = only identical coordinates).
   double duplicate_tolerance = 0.0;
@@ -39,10 +45,15 @@ struct LandmarkCheckOptions {
     v.field("min_boundary_distance", min_boundary_distance,
             "landmarks closer than this to the outline are near the boundary",
             config::Range{0.0, 1e300});
-    v.choice("near_boundary", near_boundary, "policy for landmarks near the boundary",
-             {"error", "boundary", "move_inside"});
+    v.choice("near_boundary", near_boundary,
+             "policy for landmarks on, just outside or near the outline",
+             {"move_inside", "boundary", "error"});
+    v.field("outline_tolerance", outline_tolerance,
+            "landmarks outside by at most this fraction of the perimeter count as on the outline",
+            config::Range{0.0, 0.5});
     v.field("max_outside_distance", max_outside_distance,
-            "landmarks further outside than this are always errors", config::Range{0.0, 1e300});
+            "landmarks further outside than this (and than outline_tolerance) are errors",
+            config::Range{0.0, 1e300});
     v.field("duplicate_tolerance", duplicate_tolerance,
             "distance below which two landmarks "
             "are duplicates",
@@ -68,12 +79,12 @@ double signed_distance_to_outline(const ClosedCurve& outline, const Vec2& p,
 
 /// Checks every landmark against the outline (which must be valid, see validate_outline()):
 /// finite (unless flagged missing), missing allowed by the options, inside the outline and at
-/// least min_boundary_distance from it. Landmarks near the boundary (or outside by at most
-/// max_outside_distance) are handled by options.near_boundary; the landmarks are changed in
-/// place and every change is returned. Duplicates are checked too (check_duplicate_landmarks).
-/// Throws InputError "<what>: landmark index k ..." for every violation, and for a
-/// move_inside that cannot find a point far enough from the boundary (a part of the shape
-/// thinner than twice the distance).
+/// least min_boundary_distance from it. Landmarks on the outline, near it, or outside by at most
+/// max(outline_tolerance · perimeter, max_outside_distance) are handled by
+/// options.near_boundary; the landmarks are changed in place and every change is returned.
+/// Duplicates are checked too (check_duplicate_landmarks). Throws InputError "<what>: landmark
+/// index k ..." for every violation, and for a move_inside that cannot find a point far enough from
+/// the boundary (a part of the shape thinner than twice the distance).
 std::vector<LandmarkAdjustment> check_landmarks(const ClosedCurve& outline, Landmarks& landmarks,
                                                 const std::string& what,
                                                 const LandmarkCheckOptions& options = {});

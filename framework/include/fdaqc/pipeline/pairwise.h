@@ -99,6 +99,8 @@ struct PairwiseResult {
 };
 
 /// Runs every ordered pair owned by the shard. Errors of one pair are recorded, not thrown.
+/// Once SIGINT/SIGTERM arrives (pipeline/interrupt.h) the pairs in progress are finished and
+/// journalled, and Interrupted is thrown.
 /// Throws InputError if a specimen cannot be prepared (invalid outline, landmark count).
 PairwiseResult run_pairwise(const std::vector<Specimen>& specimens,
                             const ResolvedPipeline& pipeline, const PairwiseOptions& options,

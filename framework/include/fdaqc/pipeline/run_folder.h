@@ -18,7 +18,17 @@ struct Provenance {
   int seed = 0;
   int threads = 0;
   std::vector<std::pair<std::string, std::string>> extra_dependencies;  ///< e.g. Ceres
+  /// Absolute input paths of the run ("dataset.manifest" -> "/home/.../manifest.csv"), while
+  /// config.resolved.yaml holds them relative to the run folder (relocatable_config()).
+  std::vector<std::pair<std::string, std::string>> input_paths;
 };
+
+/// A copy of the resolved config `resolved` whose input paths (dataset.manifest, map.source,
+/// map.target when they name files) are relative to the run folder `dir`, so that the folder
+/// and its inputs can be moved together and `fdaqc run DIR/config.resolved.yaml` still finds
+/// them. `absolute` (optional) receives each rewritten key with its absolute path.
+YAML::Node relocatable_config(const YAML::Node& resolved, const std::filesystem::path& dir,
+                              std::vector<std::pair<std::string, std::string>>* absolute);
 
 class RunFolder {
  public:
