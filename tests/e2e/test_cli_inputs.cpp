@@ -23,7 +23,12 @@ std::string slurp(const fs::path& p) {
 
 void write(const fs::path& p, const std::string& text) { std::ofstream(p) << text; }
 
-std::string q(const fs::path& p) { return "'" + p.string() + "'"; }
+std::string q(const fs::path& p) {
+  std::string quoted = "'";
+  quoted += p.string();
+  quoted += "'";
+  return quoted;
+}
 
 /// The lines of a CSV file split into fields (no quoting needed by these tests).
 std::vector<std::vector<std::string>> csv_rows(const fs::path& p) {

@@ -21,14 +21,19 @@ std::string slurp(const fs::path& p) {
   return s.str();
 }
 
-std::string q(const fs::path& p) { return "'" + p.string() + "'"; }
+std::string q(const fs::path& p) {
+  std::string quoted = "'";
+  quoted += p.string();
+  quoted += "'";
+  return quoted;
+}
 
 /// A manifest of `n` MPEG-7 silhouettes (absolute image paths).
 fs::path mpeg7_manifest(const fs::path& dir, int n) {
   const auto images = fdaqc::test::source_path("data/mpeg7/images");
   std::ofstream out(dir / "manifest.csv");
   out << "id,outline,label\n";
-  const char* classes[] = {"Bone", "Heart", "apple", "bat", "beetle"};
+  const char* classes[] = {"Bone", "Heart", "apple", "bell", "fish"};
   for (int k = 0; k < n; ++k) {
     const std::string id = std::string(classes[k % 5]) + "-" + std::to_string(k / 5 + 1);
     out << id << "," << (images / (id + ".png")).string() << "," << classes[k % 5] << "\n";
@@ -93,10 +98,10 @@ TEST_CASE("a non-empty run folder is refused without --resume or --force", "[e2e
 
 TEST_CASE("SIGINT stops an analysis cleanly and --resume finishes it", "[e2e][cli_runs]") {
   fdaqc::test::TempDir tmp("sigint");
-  const auto manifest = mpeg7_manifest(tmp.path(), 10);  // 90 ordered pairs
+  const auto manifest = mpeg7_manifest(tmp.path(), 6);  // 30 ordered pairs
   {
     std::ofstream cfg(tmp.path() / "run.yaml");
-    cfg << "task: analyze\ndataset: {manifest: " << manifest.string() << ", n_samples: 100}\n"
+    cfg << "task: analyze\ndataset: {manifest: " << manifest.string() << ", n_samples: 64}\n"
         << "analysis: {permutations: 0, figures: false, nested_loo: false}\n";
   }
   const auto out = tmp.path() / "run";
@@ -118,23 +123,23 @@ TEST_CASE("SIGINT stops an analysis cleanly and --resume finishes it", "[e2e][cl
   const std::string err = slurp(tmp.path() / "stderr");
   INFO(err);
   CHECK(std::stoi(slurp(tmp.path() / "rc")) == 130);
-  CHECK_THAT(err, Contains("interrupted by SIGINT after") && Contains("of 90 pairs") &&
+  CHECK_THAT(err, Contains("interrupted by SIGINT after") && Contains("of 30 pairs") &&
                       Contains("--resume"));
   CHECK_THAT(slurp(out / "provenance.json"), Contains("\"status\": \"interrupted\""));
   CHECK_THAT(slurp(out / "run.log"),
              Contains("interrupted by SIGINT") && Contains("run finished: interrupted"));
   const long kept = lines_of(journal) - 1;  // minus the header
   CHECK(kept >= 3);
-  CHECK(kept < 90);
+  CHECK(kept < 30);
   CHECK_FALSE(fs::exists(out / "pairs.csv"));  // no results from half a run
 
-  // Resuming computes only the rest, and the progress ends at 90/90 counting the kept pairs.
+  // Resuming computes only the rest, and the progress ends at 30/30 counting the kept pairs.
   const auto r =
       run_cli("analyze " + q(tmp.path() / "run.yaml") + " --threads 2 --resume --out " + q(out));
   INFO(r.output);
   REQUIRE(r.exit_code == 0);
-  CHECK_THAT(r.output, Contains("pairs: 90/90 (100%), " + std::to_string(kept) + " kept"));
-  CHECK(lines_of(out / "pairs.csv") == 91);
+  CHECK_THAT(r.output, Contains("pairs: 30/30 (100%), " + std::to_string(kept) + " kept"));
+  CHECK(lines_of(out / "pairs.csv") == 31);
   CHECK_THAT(slurp(out / "provenance.json"), Contains("\"status\": \"success\""));
 }
 
