@@ -62,7 +62,7 @@ std::vector<std::string> fdaqc_commands(const std::string& block) {
 
 }  // namespace
 
-TEST_CASE("every fdaqc command of the README runs as written", "[e2e][readme]") {
+TEST_CASE("every fdaqc command of the README runs as written", "[e2e][readme][slow]") {
   fdaqc::test::TempDir tmp("readme");
   const auto blocks = fenced_blocks(slurp(fdaqc::test::source_path("README.md")));
   int commands = 0, yaml = 0;

@@ -172,8 +172,23 @@ std::vector<LandmarkAdjustment> check_landmarks(const ClosedCurve& outline, Land
       // the point is inside and far enough; a part thinner than 2·d_min has no such point.
       const Vec2 a = poly.row(near.edge).transpose();
       const Vec2 b = poly.row((near.edge + 1) % poly.rows()).transpose();
-      Vec2 t = (b - a).normalized();
-      Vec2 inward = ccw ? Vec2(-t.y(), t.x()) : Vec2(t.y(), -t.x());
+      auto inward_normal = [&](const Vec2& from, const Vec2& to) {
+        const Vec2 t = (to - from).normalized();
+        return ccw ? Vec2(-t.y(), t.x()) : Vec2(t.y(), -t.x());
+      };
+      Vec2 inward = inward_normal(a, b);
+      // At a vertex (a landmark digitised onto an outline point) the edge normal runs along the
+      // neighbouring edge: go along the bisector of the two edges' normals instead.
+      const Eigen::Index m = poly.rows();
+      const Eigen::Index v =
+          (near.point - a).norm() <= (near.point - b).norm() ? near.edge : (near.edge + 1) % m;
+      const Vec2 pv = poly.row(v).transpose();
+      if ((near.point - pv).norm() <= on_edge + 1e-12 * (1.0 + pv.norm())) {
+        const Vec2 prev = poly.row((v + m - 1) % m).transpose();
+        const Vec2 next = poly.row((v + 1) % m).transpose();
+        const Vec2 bisector = inward_normal(prev, pv) + inward_normal(pv, next);
+        if (bisector.norm() > 1e-9) inward = bisector.normalized();
+      }
       bool ok = false;
       const double target = std::max(inward_distance, 1e-9 * (1.0 + p.norm()));
       for (double f : {1.0, 1.5, 2.0, 3.0}) {
