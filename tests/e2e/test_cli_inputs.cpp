@@ -76,7 +76,7 @@ TEST_CASE("the bee wing manifest names its preset: inspect runs without options"
   write(tmp.path() / "nopreset.csv",
         "id,outline,landmarks,label\n"
         "w1," +
-            (images / "AT-0001-031-003682-L.dw.png").string() + ",identifly,AT\n");
+            (images / "ES-0006-2095-3-f.dw.png").string() + ",identifly,ES\n");
   r = run_cli("inspect " + q(tmp.path() / "nopreset.csv") + " --out " + q(tmp.path() / "bad"));
   CHECK(r.exit_code == 1);
   CHECK_THAT(r.output, Contains("nopreset.csv:2: specimen 'w1'") &&
@@ -98,10 +98,11 @@ TEST_CASE("a tpsDig file whose outline is semilandmarks runs with dataset.outlin
                            Contains("dataset.outline.from_landmarks"));
   // The author's sliders, 0-based: 1 -> 20..36 -> 12, closed through landmark 2 on the costal
   // margin: [0, 19-35, 11, 1]; 16 landmarks remain.
-  r = run_cli("inspect " + q(tmp.path() / "m.csv") +
-              " --set 'dataset.outline.from_landmarks=[0, 19-35, 11, 1]' --set inspect.figures=false"
-              " --out " +
-              q(tmp.path() / "b"));
+  r = run_cli(
+      "inspect " + q(tmp.path() / "m.csv") +
+      " --set 'dataset.outline.from_landmarks=[0, 19-35, 11, 1]' --set inspect.figures=false"
+      " --out " +
+      q(tmp.path() / "b"));
   INFO(r.output);
   REQUIRE(r.exit_code == 0);
   const auto table = tmp.path() / "b" / "specimens.csv";
@@ -110,7 +111,8 @@ TEST_CASE("a tpsDig file whose outline is semilandmarks runs with dataset.outlin
   // Landmark 2 on its own sits on the straight edge 12 -> 1: in record 1 it is 0.052 mm outside,
   // more than the tolerance (0.25 % of the perimeter, 0.047 mm), and the message says so.
   r = run_cli("inspect " + q(tmp.path() / "m.csv") +
-              " --set 'dataset.outline.from_landmarks=[0, 19-35, 11]' --out " + q(tmp.path() / "e"));
+              " --set 'dataset.outline.from_landmarks=[0, 19-35, 11]' --out " +
+              q(tmp.path() / "e"));
   CHECK(r.exit_code == 1);
   CHECK_THAT(r.output, Contains("specimen 'w1'") && Contains("lies outside the outline") &&
                            Contains("outline_tolerance"));

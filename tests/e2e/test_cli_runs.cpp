@@ -175,14 +175,14 @@ TEST_CASE("--set X.type=... drops the old plugin's params", "[e2e][cli_runs]") {
                    q(tmp.path() / "a"));
   REQUIRE(r.exit_code == 0);
   const auto resolved = tmp.path() / "a" / "config.resolved.yaml";
-  REQUIRE_THAT(slurp(resolved), Contains("tolerance"));  // gen_communities' params
+  REQUIRE_THAT(slurp(resolved), Contains("max_sweeps"));  // gen_communities' params
   // The resolved config names every param of gen_communities; spectral has none of them.
   r = run_cli("run " + q(resolved) + " --set clusterer.type=spectral --out " + q(tmp.path() / "b"));
   INFO(r.output);
   REQUIRE(r.exit_code == 0);
   const std::string b = slurp(tmp.path() / "b" / "config.resolved.yaml");
   CHECK_THAT(b, Contains("type: spectral"));
-  CHECK_THAT(b, !Contains("tolerance"));
+  CHECK_THAT(b, !Contains("max_sweeps"));
   // A param set on the command line is kept, before or after the type.
   r = run_cli("run " + q(resolved) + " --set clusterer.params.k=3 --set clusterer.type=spectral" +
               " --out " + q(tmp.path() / "c"));
@@ -193,5 +193,5 @@ TEST_CASE("--set X.type=... drops the old plugin's params", "[e2e][cli_runs]") {
   r = run_cli("run " + q(resolved) + " --set clusterer.type=gen_communities --out " +
               q(tmp.path() / "d"));
   REQUIRE(r.exit_code == 0);
-  CHECK_THAT(slurp(tmp.path() / "d" / "config.resolved.yaml"), Contains("tolerance"));
+  CHECK_THAT(slurp(tmp.path() / "d" / "config.resolved.yaml"), Contains("max_sweeps"));
 }

@@ -146,9 +146,13 @@ TEST_CASE(
                Catch::Matchers::Contains(":13: warning: dropped an incomplete last line"));
     CHECK_THAT(slurp(k / "run.log"), Catch::Matchers::Contains("11 from the journal"));
     CHECK(slurp(k / "matrices/d_fda.csv") == matrix);
-    // A run without --resume over a torn journal starts a new one, and it resumes cleanly.
+    // A run without --resume into the folder is refused (it holds a run); with --force it
+    // replaces the torn journal with a new one, and that resumes cleanly.
     spit(k / "pairs.journal.jsonl", torn);
     r = run_cli("analyze " + q(cfg) + " --out " + q(k));
+    CHECK(r.exit_code == 1);
+    CHECK_THAT(r.output, Catch::Matchers::Contains("the run folder is not empty"));
+    r = run_cli("analyze " + q(cfg) + " --out " + q(k) + " --force");
     REQUIRE(r.exit_code == 0);
     CHECK(count_lines(slurp(k / "pairs.journal.jsonl")) == 13);
     r = run_cli("analyze " + q(cfg) + " --out " + q(k) + " --resume");

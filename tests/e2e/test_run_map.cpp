@@ -43,7 +43,9 @@ TEST_CASE("fdaqc run maps the pair a map config names", "[e2e][map]") {
     CHECK(j["flipped_faces"] == 0);
     CHECK(j["bijective"] == true);
   }
-  SECTION("the resolved config names the pair by absolute manifest#id and reproduces the run") {
+  SECTION(
+      "the resolved config names the pair by manifest#id (relative to the run folder) and "
+      "reproduces the run") {
     const auto first = tmp.path() / "first";
     auto r = run_cli("run configs/experiments/tiny_map.yaml --out '" + first.string() + "'");
     REQUIRE(r.exit_code == 0);

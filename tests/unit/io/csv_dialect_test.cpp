@@ -18,7 +18,7 @@ TEST_CASE("csv: ';' with decimal commas reads as numbers", "[io][csv]") {
   CHECK(parse_csv("a;1,5;2,5\n", "x").delimiter == ';');
   // Comma-separated files keep commas as separators, and a comma in text is not touched.
   CHECK(parse_csv("id,x\na,1\n", "x").delimiter == ',');
-  CHECK(parse_csv("id;name\na;Smith, J\n", "x").rows[0].fields[1] == "Smith, J");
+  CHECK(parse_csv("id;name\na;Smith, J\n", "x", CsvHeader::kYes).rows[0].fields[1] == "Smith, J");
   // Tab-separated with decimal commas.
   CHECK(parse_csv("x\ty\n1,5\t2\n", "x").rows[0].fields[0] == "1.5");
 }

@@ -114,7 +114,7 @@ TEST_CASE("landmarks: inside, outside, near the boundary", "[io]") {
 TEST_CASE("landmarks on the outline are moved inside by the stated rule, not refused", "[io]") {
   const ClosedCurve sq = square(10.0);  // perimeter 40: the tolerance is 0.0025 * 40 = 0.1
   // Exactly on an edge, exactly on a vertex, and 0.05 outside (rounding of a margin landmark).
-  Landmarks on = make({Vec2(5, 0), Vec2(10, 10), Vec2(5, -0.05), Vec2(5, 5)});
+  Landmarks on = make({Vec2(5, 0), Vec2(10, 10), Vec2(3, -0.05), Vec2(5, 5)});
   const auto changes = check_landmarks(sq, on, "wing");
   REQUIRE(changes.size() == 3);
   for (int k = 0; k < 3; ++k) {
@@ -125,6 +125,10 @@ TEST_CASE("landmarks on the outline are moved inside by the stated rule, not ref
   CHECK(on.points(0, 0) == Approx(5.0));
   CHECK(on.points(0, 1) == Approx(0.1));
   CHECK(on.points(2, 1) == Approx(0.1));
+  // The corner moves along the bisector, at least 0.1 from both edges (the first step of
+  // 0.1 along it is 0.071 from them, the next, 0.15, is 0.106).
+  CHECK(on.points(1, 0) == Approx(on.points(1, 1)));
+  CHECK(on.points(1, 0) == Approx(10.0 - 0.15 / std::sqrt(2.0)));
   CHECK(on.points(3, 0) == 5.0);  // an interior landmark is not touched
   CHECK(on.points(3, 1) == 5.0);
   // Beyond the tolerance it is an error that names the option.
