@@ -168,7 +168,7 @@ TEST_CASE("run folders are relocatable: config.resolved.yaml paths are relative"
   CHECK(slurp(after / "again" / "specimens.csv").size() > 0);
 }
 
-TEST_CASE("--set X.type=... drops the old plugin's params", "[e2e][cli_runs]") {
+TEST_CASE("a plugin type changed with --set drops the old plugin's params", "[e2e][cli_runs]") {
   fdaqc::test::TempDir tmp("settype");
   const auto manifest = mpeg7_manifest(tmp.path(), 2);
   auto r = run_cli("inspect " + q(manifest) + " --set inspect.figures=false --out " +

@@ -180,7 +180,7 @@ TEST_CASE("merge refuses shards of another registrar or dataset", "[e2e][reliabi
   CHECK_THAT(r.output, Catch::Matchers::Contains("registrar.type"));
   CHECK_FALSE(fs::exists(tmp.path() / "merged/matrices"));
 
-  REQUIRE(run_cli("analyze " + q(cfg) + " --shard 1/2 --out " + q(s1)).exit_code == 0);
+  REQUIRE(run_cli("analyze " + q(cfg) + " --shard 1/2 --force --out " + q(s1)).exit_code == 0);
   const auto swapped = config(tmp.path(), "swapped.yaml", manifest(tmp.path(), "s.csv", true));
   r = run_cli("merge " + q(swapped) + " " + q(s0) + " " + q(s1) + " --out " +
               q(tmp.path() / "merged2"));
