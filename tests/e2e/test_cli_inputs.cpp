@@ -127,7 +127,7 @@ TEST_CASE("a tpsDig file whose outline is semilandmarks runs with dataset.outlin
   CHECK_THAT(r.output, Contains("landmark index 36") && Contains("has 36 landmarks"));
 }
 
-TEST_CASE("landmarks on the margin are moved inside; unused landmarks are not checked",
+TEST_CASE("landmarks on the margin are moved inside and unused landmarks are not checked",
           "[e2e][cli_inputs]") {
   fdaqc::test::TempDir tmp("margin");
   // A 10 x 10 square with 40 points, landmarks on its edge, on a corner and inside.
@@ -165,7 +165,8 @@ TEST_CASE("landmarks on the margin are moved inside; unused landmarks are not ch
   CHECK(cell(tmp.path() / "d" / "specimens.csv", 0, "landmarks") == "0");
 }
 
-TEST_CASE("R write.csv row names and ';' files with decimal commas are read", "[e2e][cli_inputs]") {
+TEST_CASE("R write.csv row names and semicolon files with decimal commas are read",
+          "[e2e][cli_inputs]") {
   fdaqc::test::TempDir tmp("dialects");
   // The same 2 x 1 rectangle (area 2) twice: as R writes it and as a German spreadsheet does.
   const double xs[] = {0, 0.5, 1, 1.5, 2, 2, 2, 1.5, 1, 0.5, 0, 0, 0, 0, 0, 0};
@@ -206,7 +207,7 @@ TEST_CASE("R write.csv row names and ';' files with decimal commas are read", "[
   CHECK_THAT(r.output, Contains("m_bad.csv:1: column 1 has no name") && Contains("row.names"));
 }
 
-TEST_CASE("manifest columns beyond the reserved ones are covariates; any can be the label",
+TEST_CASE("manifest columns beyond the reserved ones are covariates and any can be the label",
           "[e2e][cli_inputs]") {
   fdaqc::test::TempDir tmp("covariates");
   const auto images = fdaqc::test::source_path("data/mpeg7/images");

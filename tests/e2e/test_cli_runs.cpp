@@ -48,7 +48,7 @@ long lines_of(const fs::path& p) {
 
 }  // namespace
 
-TEST_CASE("usage errors exit 1, help exits 0", "[e2e][cli_runs]") {
+TEST_CASE("usage errors exit 1 and help exits 0", "[e2e][cli_runs]") {
   auto r = run_cli("frobnicate");
   CHECK(r.exit_code == 1);
   r = run_cli("run");  // missing the config

@@ -8,7 +8,7 @@
 using namespace fdaqc;
 using namespace fdaqc::io;
 
-TEST_CASE("csv: ';' with decimal commas reads as numbers", "[io][csv]") {
+TEST_CASE("csv: semicolon files with decimal commas read as numbers", "[io][csv]") {
   const CsvTable t = parse_csv("id;x;y\na;1,5;-0,25\nb;2;3e2\n", "eu.csv");
   CHECK(t.delimiter == ';');
   REQUIRE(t.rows.size() == 2);
@@ -23,7 +23,8 @@ TEST_CASE("csv: ';' with decimal commas reads as numbers", "[io][csv]") {
   CHECK(parse_csv("x\ty\n1,5\t2\n", "x").rows[0].fields[0] == "1.5");
 }
 
-TEST_CASE("csv: R write.csv row names are dropped, other unnamed columns are kept", "[io][csv]") {
+TEST_CASE("csv: R write.csv row names are dropped but other unnamed columns are kept",
+          "[io][csv]") {
   const CsvTable r = parse_csv("\"\",\"id\",\"x\"\n\"1\",\"a\",3\n\"2\",\"b\",4\n", "r.csv");
   CHECK(r.header == std::vector<std::string>{"id", "x"});
   CHECK(r.rows[1].fields == std::vector<std::string>{"b", "4"});

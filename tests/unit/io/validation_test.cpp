@@ -111,7 +111,8 @@ TEST_CASE("landmarks: inside, outside, near the boundary", "[io]") {
              Contains("spec D: landmark index 0") && Contains("cannot be moved"));
 }
 
-TEST_CASE("landmarks on the outline are moved inside by the stated rule, not refused", "[io]") {
+TEST_CASE("landmarks on the outline are moved inside by the stated rule instead of refused",
+          "[io]") {
   const ClosedCurve sq = square(10.0);  // perimeter 40: the tolerance is 0.0025 * 40 = 0.1
   // Exactly on an edge, exactly on a vertex, and 0.05 outside (rounding of a margin landmark).
   Landmarks on = make({Vec2(5, 0), Vec2(10, 10), Vec2(3, -0.05), Vec2(5, 5)});
