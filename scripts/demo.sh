@@ -7,8 +7,14 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
-bash scripts/build.sh release
+# Only the command line (and the Python module): the tests and benchmarks are built by
+# scripts/test.sh.
+bash scripts/build.sh release fdaqc
 # `fdaqc` on the PATH and `import fdaqc` for python3 (prefix /usr/local; FDAQC_PREFIX=DIR).
 bash scripts/install.sh
-build/release/experiments/fdaqc run configs/experiments/bee_wings_analysis.yaml --threads 2 --out runs/demo
+# --force: running the demo again replaces runs/demo (a non-empty run folder is otherwise
+# refused).
+build/release/experiments/fdaqc run configs/experiments/bee_wings_analysis.yaml --threads 2 \
+  --out runs/demo --force
 echo "fdaqc demo: results in $(pwd)/runs/demo"
+echo "fdaqc demo: the command line is $(pwd)/build/release/experiments/fdaqc, installed as ${FDAQC_PREFIX:-/usr/local}/bin/fdaqc"

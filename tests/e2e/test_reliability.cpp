@@ -146,9 +146,13 @@ TEST_CASE(
                Catch::Matchers::Contains(":13: warning: dropped an incomplete last line"));
     CHECK_THAT(slurp(k / "run.log"), Catch::Matchers::Contains("11 from the journal"));
     CHECK(slurp(k / "matrices/d_fda.csv") == matrix);
-    // A run without --resume over a torn journal starts a new one, and it resumes cleanly.
+    // A run without --resume into the folder is refused (it holds a run); with --force it
+    // replaces the torn journal with a new one, and that resumes cleanly.
     spit(k / "pairs.journal.jsonl", torn);
     r = run_cli("analyze " + q(cfg) + " --out " + q(k));
+    CHECK(r.exit_code == 1);
+    CHECK_THAT(r.output, Catch::Matchers::Contains("the run folder is not empty"));
+    r = run_cli("analyze " + q(cfg) + " --out " + q(k) + " --force");
     REQUIRE(r.exit_code == 0);
     CHECK(count_lines(slurp(k / "pairs.journal.jsonl")) == 13);
     r = run_cli("analyze " + q(cfg) + " --out " + q(k) + " --resume");
@@ -176,7 +180,7 @@ TEST_CASE("merge refuses shards of another registrar or dataset", "[e2e][reliabi
   CHECK_THAT(r.output, Catch::Matchers::Contains("registrar.type"));
   CHECK_FALSE(fs::exists(tmp.path() / "merged/matrices"));
 
-  REQUIRE(run_cli("analyze " + q(cfg) + " --shard 1/2 --out " + q(s1)).exit_code == 0);
+  REQUIRE(run_cli("analyze " + q(cfg) + " --shard 1/2 --force --out " + q(s1)).exit_code == 0);
   const auto swapped = config(tmp.path(), "swapped.yaml", manifest(tmp.path(), "s.csv", true));
   r = run_cli("merge " + q(swapped) + " " + q(s0) + " " + q(s1) + " --out " +
               q(tmp.path() / "merged2"));
