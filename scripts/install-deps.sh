@@ -8,6 +8,7 @@ packages=(
   libcgal-dev libopencv-imgproc-dev libopencv-imgcodecs-dev libpng-dev
   libcairo2-dev fonts-dejavu-core libcli11-dev nlohmann-json3-dev libfftw3-dev
 )
+packages+=(clang libclang-rt-14-dev)  # the libFuzzer targets (scripts/fuzz.sh)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

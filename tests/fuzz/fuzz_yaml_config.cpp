@@ -1,13 +1,11 @@
-// libFuzzer target: run configs (config/run_config.h) and their plugin slots.
+// libFuzzer target: the YAML run-config reader (config/run_config.h): parsing, strict keys,
+// value conversion and error positions. Resolving the plugin slots is fuzz_run_config's job.
 #include "fdaqc/config/run_config.h"
-#include "fdaqc/pipeline/resolve.h"
 #include "fuzz_support.h"
-#include "plugins/register_builtin.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   return fdaqc::fuzz::run([&] {
     const std::string text(reinterpret_cast<const char*>(data), size);
-    const auto loaded = fdaqc::parse_run_config(text, "fuzz.yaml", "/nonexistent", {});
-    (void)fdaqc::resolve_pipeline(loaded, fdaqc::builtin_registries());
+    (void)fdaqc::parse_run_config(text, "fuzz.yaml", "/nonexistent", {});
   });
 }
