@@ -264,6 +264,38 @@ TEST_CASE("write errors are reported with their path and cause and the status be
                Catch::Matchers::Contains("pairs.journal.jsonl: write failed (File too large)"));
     CHECK_THAT(slurp(out / "provenance.json"), Catch::Matchers::Contains("\"status\": \"failed\""));
   }
+  // A result written after the pairs: the complete journal is reused by --resume, so the first
+  // write that fails is the result file, which is blocked by a directory of the same name (the
+  // rename of the finished temporary file onto it fails). That file, not provenance.json,
+  // must be the error reported, and the status must become "failed".
+  auto blocked_resume = [&](const fs::path& out, const fs::path& blocked) {
+    fs::remove(out / blocked);
+    fs::create_directories(out / blocked / "in-the-way");
+    return run_cli("analyze " + q(cfg) + " --threads 1 --resume --out " + q(out));
+  };
+  const auto out = tmp.path() / "results";
+  REQUIRE(run_cli("analyze " + q(cfg) + " --threads 1 --out " + q(out)).exit_code == 0);
+  SECTION("pairs.csv") {
+    const auto r = blocked_resume(out, "pairs.csv");
+    INFO(r.output);
+    CHECK(r.exit_code == 1);
+    CHECK_THAT(r.output,
+               Catch::Matchers::Contains((out / "pairs.csv").string() + ": cannot write"));
+    CHECK_THAT(r.output, !Catch::Matchers::Contains("provenance.json: write failed"));
+    CHECK_THAT(slurp(out / "provenance.json"), Catch::Matchers::Contains("\"status\": \"failed\""));
+    CHECK_THAT(slurp(out / "run.log"), Catch::Matchers::Contains("pairs.csv: cannot write"));
+  }
+  SECTION("a matrix") {
+    fs::path matrix;
+    for (const auto& e : fs::directory_iterator(out / "matrices"))
+      if (e.path().extension() == ".csv") matrix = fs::relative(e.path(), out);
+    REQUIRE(!matrix.empty());
+    const auto r = blocked_resume(out, matrix);
+    INFO(r.output);
+    CHECK(r.exit_code == 1);
+    CHECK_THAT(r.output, Catch::Matchers::Contains((out / matrix).string() + ": cannot write"));
+    CHECK_THAT(slurp(out / "provenance.json"), Catch::Matchers::Contains("\"status\": \"failed\""));
+  }
 }
 
 TEST_CASE("bytes that are not UTF-8 are refused at the boundary", "[e2e][reliability]") {

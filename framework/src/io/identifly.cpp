@@ -2,9 +2,13 @@
 
 #include <png.h>
 
+#include <cctype>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
+#include <vector>
 
 #include "fdaqc/core/errors.h"
 #include "io_util.h"
@@ -28,8 +32,13 @@ void on_png_error(png_structp png, png_const_charp msg) {
 
 void on_png_warning(png_structp, png_const_charp) {}
 
-/// Returns false on a libpng error (message in sink). Fills `out` on success.
-bool read_png_text_impl(std::FILE* fp, PngErrorSink* sink, PngText* out) {
+// Largest ancillary chunk (text, ICC profile, ...) read; 16 MB.
+constexpr png_alloc_size_t kMaxPngChunkBytes = 16u << 20;
+
+/// Returns false on a libpng error (message in sink). Fills `out` on success. Throws
+/// InputError (naming `path`) for an image larger than the decoded-pixel limit.
+bool read_png_text_impl(std::FILE* fp, const std::filesystem::path& path, PngErrorSink* sink,
+                        PngText* out) {
   png_structp png =
       png_create_read_struct(PNG_LIBPNG_VER_STRING, sink, on_png_error, on_png_warning);
   if (!png) return false;
@@ -38,15 +47,38 @@ bool read_png_text_impl(std::FILE* fp, PngErrorSink* sink, PngText* out) {
     png_destroy_read_struct(&png, nullptr, nullptr);
     return false;
   }
+  // The row buffer outlives the setjmp below, so libpng's longjmp cannot leak it.
+  std::vector<png_byte> row;
   if (setjmp(png_jmpbuf(png))) {
     png_destroy_read_struct(&png, &info, nullptr);
     return false;
   }
   png_init_io(png, fp);
-  // Reading the whole image also collects text chunks that come after IDAT.
-  png_read_png(png, info, PNG_TRANSFORM_IDENTITY, nullptr);
-  out->width = static_cast<int>(png_get_image_width(png, info));
-  out->height = static_cast<int>(png_get_image_height(png, info));
+  png_set_chunk_malloc_max(png, kMaxPngChunkBytes);
+  png_read_info(png, info);
+  const png_uint_32 width = png_get_image_width(png, info);
+  const png_uint_32 height = png_get_image_height(png, info);
+  out->width = static_cast<int>(width);
+  out->height = static_cast<int>(height);
+  // Only the text chunks are wanted, but those after IDAT are reached only by reading the
+  // image data through. It is read one row at a time into one buffer: a 4 KB file whose
+  // header claims 16000 x 16000 pixels made png_read_png allocate 2 GB for the whole image.
+  bool too_large = false;
+  try {
+    detail::check_pixel_count(path, width, height);
+  } catch (const InputError&) {
+    too_large = true;
+  }
+  if (too_large) {
+    png_destroy_read_struct(&png, &info, nullptr);
+    detail::check_pixel_count(path, width, height);  // throws, outside libpng's jump buffer
+  }
+  const int passes = png_set_interlace_handling(png);
+  png_read_update_info(png, info);
+  row.resize(png_get_rowbytes(png, info));
+  for (int pass = 0; pass < passes; ++pass)
+    for (png_uint_32 y = 0; y < height; ++y) png_read_row(png, row.data(), nullptr);
+  png_read_end(png, info);
   png_textp text = nullptr;
   int n = 0;
   png_get_text(png, info, &text, &n);
@@ -63,6 +95,34 @@ bool read_png_text_impl(std::FILE* fp, PngErrorSink* sink, PngText* out) {
   return true;
 }
 
+/// Walks the chunk headers (PNG: 4-byte length, 4-byte type, data, 4-byte CRC) and throws
+/// IOError if a chunk runs past the end of the file. A truncated 4 KB file announcing a
+/// 1.6 GB zTXt chunk made libpng reserve 1.5 GB and read for seconds before failing (a fuzzer
+/// finding); its own chunk-size limit only warns and reads on.
+void check_png_chunks(std::FILE* fp, const std::filesystem::path& path) {
+  std::error_code ec;
+  const auto size = std::filesystem::file_size(path, ec);
+  if (ec) return;  // libpng reports what is wrong with the file
+  std::uint64_t at = 8;
+  while (at + 8 <= size) {
+    unsigned char head[8] = {0};
+    if (std::fseek(fp, static_cast<long>(at), SEEK_SET) != 0 || std::fread(head, 1, 8, fp) != 8)
+      break;
+    const std::uint64_t length = (std::uint64_t{head[0]} << 24) | (std::uint64_t{head[1]} << 16) |
+                                 (std::uint64_t{head[2]} << 8) | std::uint64_t{head[3]};
+    std::string type(reinterpret_cast<const char*>(head + 4), 4);
+    for (char& c : type)
+      if (!std::isalpha(static_cast<unsigned char>(c))) c = '?';
+    if (at + 12 + length > size)
+      throw IOError(path.string() + ": corrupt PNG (chunk '" + type + "' at byte " +
+                    std::to_string(at) + " announces " + std::to_string(length) +
+                    " bytes; the file ends after " + std::to_string(size - at - 8) + ")");
+    if (type == "IEND") break;
+    at += 12 + length;
+  }
+  std::rewind(fp);
+}
+
 }  // namespace
 
 PngText read_png_text(const std::filesystem::path& path) {
@@ -76,10 +136,21 @@ PngText read_png_text(const std::filesystem::path& path) {
     std::fclose(fp);
     throw IOError(path.string() + ": not a PNG file");
   }
-  std::rewind(fp);
+  try {
+    check_png_chunks(fp, path);
+  } catch (...) {
+    std::fclose(fp);
+    throw;
+  }
   PngErrorSink sink;
   PngText out;
-  const bool ok = read_png_text_impl(fp, &sink, &out);
+  bool ok = false;
+  try {
+    ok = read_png_text_impl(fp, path, &sink, &out);
+  } catch (...) {
+    std::fclose(fp);
+    throw;
+  }
   std::fclose(fp);
   if (!ok)
     throw IOError(path.string() + ": corrupt PNG (" +

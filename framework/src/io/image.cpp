@@ -27,14 +27,6 @@ std::uint64_t max_image_pixels() {
   return 100000000ULL;
 }
 
-void check_pixel_count(const std::filesystem::path& path, std::uint64_t w, std::uint64_t h) {
-  const std::uint64_t limit = max_image_pixels();
-  if (w * h > limit)
-    throw InputError(path.string() + ": image is " + std::to_string(w) + " x " + std::to_string(h) +
-                     " = " + std::to_string(w * h) + " pixels, more than the limit of " +
-                     std::to_string(limit) + " (set FDAQC_MAX_IMAGE_PIXELS to raise it)");
-}
-
 // A PNG's size from its IHDR chunk, checked before anything is decoded.
 void check_png_header(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
@@ -46,10 +38,22 @@ void check_png_header(const std::filesystem::path& path) {
     return (std::uint64_t(b[o]) << 24) | (std::uint64_t(b[o + 1]) << 16) |
            (std::uint64_t(b[o + 2]) << 8) | std::uint64_t(b[o + 3]);
   };
-  check_pixel_count(path, be32(16), be32(20));
+  detail::check_pixel_count(path, be32(16), be32(20));
 }
 
 }  // namespace
+
+namespace detail {
+
+void check_pixel_count(const std::filesystem::path& path, std::uint64_t w, std::uint64_t h) {
+  const std::uint64_t limit = max_image_pixels();
+  if (w * h > limit)
+    throw InputError(path.string() + ": image is " + std::to_string(w) + " x " + std::to_string(h) +
+                     " = " + std::to_string(w * h) + " pixels, more than the limit of " +
+                     std::to_string(limit) + " (set FDAQC_MAX_IMAGE_PIXELS to raise it)");
+}
+
+}  // namespace detail
 
 GreyImage read_grey_image(const std::filesystem::path& path) {
   std::error_code ec;
@@ -65,8 +69,8 @@ GreyImage read_grey_image(const std::filesystem::path& path) {
   }
   if (grey.empty())
     throw IOError(path.string() + ": not a readable image (unknown format or corrupt file)");
-  check_pixel_count(path, static_cast<std::uint64_t>(grey.cols),
-                    static_cast<std::uint64_t>(grey.rows));
+  detail::check_pixel_count(path, static_cast<std::uint64_t>(grey.cols),
+                            static_cast<std::uint64_t>(grey.rows));
   GreyImage out(grey.cols, grey.rows);
   for (int y = 0; y < grey.rows; ++y)
     std::copy(grey.ptr<std::uint8_t>(y), grey.ptr<std::uint8_t>(y) + grey.cols,

@@ -1,6 +1,7 @@
 #pragma once
 // Private helpers of the input layer: strict number parsing, keyword handling, "where" strings.
 // Not installed; included only by framework/src/io/*.cpp.
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <string_view>
@@ -36,5 +37,9 @@ std::string extension_of(const std::filesystem::path& path);
 
 /// Quoted for messages: 'text', cut to 80 bytes, control characters shown as '?'.
 std::string quoted(std::string_view s);
+
+/// Throws InputError naming `path` if a w x h image exceeds the decoded-pixel limit (1e8 by
+/// default, FDAQC_MAX_IMAGE_PIXELS overrides it; docs/reliability.md). Defined in image.cpp.
+void check_pixel_count(const std::filesystem::path& path, std::uint64_t w, std::uint64_t h);
 
 }  // namespace fdaqc::io::detail

@@ -82,3 +82,31 @@ TEST_CASE("IdentiFly: files without the chunk, non-PNG and missing files", "[io]
              Contains("broken.png") && Contains("corrupt PNG"));
   CHECK(has_identifly(test::source_path("data/bee_wings/images/ES-0017-2106-0.dw.png")));
 }
+
+TEST_CASE("IdentiFly: the text reader refuses huge claims before allocating for them", "[io]") {
+  test::TempDir dir("io-png-big");
+  // Signature and an IHDR (with its CRC-32) claiming 16000 x 16000 8-bit grey pixels.
+  std::string png("\x89PNG\r\n\x1a\n", 8);
+  png += std::string("\0\0\0\x0dIHDR", 8);
+  png += std::string("\0\0\x3e\x80\0\0\x3e\x80\x08\0\0\0\0", 13);
+  png += std::string("\x64\x15\x80\x02", 4);
+  SECTION("a size over the pixel limit") {
+    // An empty IDAT and IEND: the chunks are whole, the size alone is refused (the reader used
+    // to decode the whole image to reach the text chunks after it).
+    const auto big = test::write_text(dir.path(), "big.dw.png",
+                                      png + std::string("\0\0\0\0IDAT\0\0\0\0", 12) +
+                                          std::string("\0\0\0\0IEND\xae\x42\x60\x82", 12));
+    CHECK_THAT(
+        message_of<InputError>([&] { read_png_text(big); }),
+        Contains("big.dw.png") && Contains("16000 x 16000") && Contains("more than the limit"));
+  }
+  SECTION("a chunk longer than the file") {
+    // The fuzzer's finding: a truncated file announcing a 1.6 GB zTXt chunk made libpng reserve
+    // 1.5 GB and read for seconds.
+    const auto cut =
+        test::write_text(dir.path(), "cut.dw.png", png + std::string("\x60\0\0\x8bzTXtabc", 11));
+    CHECK_THAT(message_of<IOError>([&] { read_png_text(cut); }),
+               Contains("cut.dw.png") && Contains("corrupt PNG (chunk 'zTXt' at byte 33") &&
+                   Contains("announces 1610612875 bytes"));
+  }
+}
