@@ -10,6 +10,7 @@ packages=(
   poppler-utils
   pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib
 )
+packages+=(clang libclang-rt-14-dev)  # the libFuzzer targets (scripts/fuzz.sh)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
