@@ -22,6 +22,23 @@ fdaqc_header_owner("^png\\.h$" PkgConfig::PNG)
 pkg_check_modules(FFTW REQUIRED IMPORTED_TARGET fftw3)
 fdaqc_header_owner("^fftw3\\.h$" PkgConfig::FFTW)
 
+# MPI is optional: `mpirun -n P fdaqc analyze` spreads the pairs over the ranks of a job
+# (framework module mpi, docs/scaling.md). FDAQC_WITH_MPI (default ON) uses it when found;
+# without it fdaqc runs in one process and refuses to be started as several ranks.
+option(FDAQC_WITH_MPI "Run the pairwise analysis across MPI ranks (Open MPI), when found" ON)
+set(FDAQC_MPI_FOUND OFF)
+if(FDAQC_WITH_MPI)
+  find_package(MPI COMPONENTS CXX QUIET)
+  if(MPI_CXX_FOUND)
+    set(FDAQC_MPI_FOUND ON)
+    fdaqc_header_owner("^mpi\\.h$" MPI::MPI_CXX)
+    message(STATUS "MPI found (MPI ${MPI_CXX_VERSION}): mpirun -n P fdaqc analyze")
+  else()
+    message(STATUS "MPI not found (Debian packages libopenmpi-dev, openmpi-bin): fdaqc runs "
+                   "in one process only")
+  endif()
+endif()
+
 # Ceres is optional: only the ceres_continuous registrar uses it, and that plugin switches
 # itself off without it (plugins/CMakeLists.txt; `fdaqc plugins` then does not list it).
 find_package(Ceres QUIET)

@@ -4,9 +4,12 @@
 #include "commands.h"
 #include "fdaqc/core/errors.h"
 #include "fdaqc/core/text.h"
+#include "fdaqc/mpi/engine.h"
 #include "run_support.h"
 
 int main(int argc, char** argv) {
+  // Under mpirun/srun, the ranks of an MPI job (docs/scaling.md); otherwise a plain process.
+  const fdaqc::mpi::Session mpi_session(&argc, &argv);
   for (int i = 0; i < argc; ++i) {
     // Arguments become paths, ids and config values written to JSON and CSV: refuse what is
     // not text at the boundary (docs/reliability.md).

@@ -10,6 +10,7 @@
 #include "fdaqc/pipeline/morph_run.h"
 #include "fdaqc/pipeline/resolve.h"
 #include "fdaqc/pipeline/run_folder.h"
+#include "mpi_support.h"
 #include "plugins/register_builtin.h"
 
 namespace fdaqc::cli {
@@ -64,6 +65,8 @@ std::filesystem::path execute_run(const LoadedConfig& loaded_in, const RunReques
                       loaded.file + " has task '" + loaded.config.task + "')");
   if (request.resume && request.out.empty())
     throw ConfigError("--resume needs --out DIR, the folder of the run to resume");
+  // Under mpirun, ranks other than 0 compute pairs for rank 0 and write nothing.
+  if (serve_as_mpi_rank(loaded, pipeline, request, threads)) return {};
   const std::filesystem::path dir =
       request.out.empty()
           ? std::filesystem::path("runs") / (default_name + "-" + compact_timestamp())
@@ -79,6 +82,7 @@ std::filesystem::path execute_run(const LoadedConfig& loaded_in, const RunReques
   provenance.seed = loaded.config.seed;
   provenance.threads = threads;
   provenance.extra_dependencies = builtin_plugin_dependency_versions();
+  PairEngine* const mpi_engine = mpi_pair_engine(provenance);
   folder.start(provenance);
   try {
     const std::string& task = loaded.config.task;
@@ -95,6 +99,7 @@ std::filesystem::path execute_run(const LoadedConfig& loaded_in, const RunReques
       AnalyzeRequest analyze;
       analyze.threads = threads;
       analyze.resume = request.resume;
+      analyze.engine = mpi_engine;
       if (!request.shard.empty()) analyze.shard = Shard::parse(request.shard);
       run_analyze(loaded, pipeline, analyze, folder);
     } else if (task == "morph") {

@@ -4,7 +4,7 @@
 # cycle; `scripts/check_modules.sh` (ctest -R module_graph) checks every #include against it.
 # Layers (docs/dependencies.md):
 #   core -> curve, mesh, io, viz -> interfaces -> qc, analysis, config -> morph, registry
-#   -> pipeline
+#   -> pipeline -> mpi
 # `interfaces` and `registry` are header-only (INTERFACE) libraries.
 
 fdaqc_add_module(core
@@ -78,6 +78,23 @@ if(NOT FDAQC_GIT_REVISION)
 endif()
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/pipeline/run_folder.cpp PROPERTIES
   COMPILE_DEFINITIONS "FDAQC_GIT_REVISION=\"${FDAQC_GIT_REVISION}\"")
+
+# The pairwise analysis across the ranks of an MPI job (docs/scaling.md). Without MPI
+# (FDAQC_WITH_MPI=OFF or not found) the module keeps its interface and refuses to run as
+# several ranks.
+set(FDAQC_MPI_LINK "")
+if(FDAQC_MPI_FOUND)
+  set(FDAQC_MPI_LINK MPI::MPI_CXX)
+endif()
+fdaqc_add_module(mpi
+  SOURCES engine.cpp
+  PUBLIC config pipeline
+  PRIVATE core io nlohmann_json::nlohmann_json Threads::Threads ${FDAQC_MPI_LINK})
+if(FDAQC_MPI_FOUND)
+  # The C API only: Open MPI's deprecated C++ bindings are not used (and warn under -Wextra).
+  target_compile_definitions(fdaqc_mpi PRIVATE FDAQC_HAVE_MPI=1 OMPI_SKIP_MPICXX=1
+                                               MPICH_SKIP_MPICXX=1)
+endif()
 
 # Everything at once, for plugins, the CLI, benchmarks and tests.
 add_library(fdaqc_framework INTERFACE)

@@ -7,6 +7,7 @@ packages=(
   libeigen3-dev libsuitesparse-dev libceres-dev libopenmesh-dev libyaml-cpp-dev catch2
   libcgal-dev libopencv-imgproc-dev libopencv-imgcodecs-dev libpng-dev
   libcairo2-dev fonts-dejavu-core libcli11-dev nlohmann-json3-dev libfftw3-dev
+  libopenmpi-dev openmpi-bin
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -26,3 +26,21 @@ add_test(NAME module_graph
   COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check_modules.sh ${CMAKE_BINARY_DIR}/fdaqc_modules.txt)
 add_test(NAME module_graph_rejects_violations
   COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check_modules.sh --self-test)
+
+# The pairwise analysis across MPI ranks, end to end through the CLI (tests/mpi/mpi_e2e.sh):
+# mpirun -n 2 and -n 3 against one process, a killed job resumed, a dead rank, failed pairs, a
+# refused task. Open MPI refuses to start as root unless told (CI containers run as root).
+set(FDAQC_MPI_SCENARIOS same resume dead_rank failed_pair refused)
+foreach(scenario IN LISTS FDAQC_MPI_SCENARIOS)
+  if(FDAQC_MPI_FOUND)
+    add_test(NAME mpi_${scenario}
+      COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi/mpi_e2e.sh $<TARGET_FILE:fdaqc>
+              ${MPIEXEC_EXECUTABLE} ${scenario})
+    set_tests_properties(mpi_${scenario} PROPERTIES LABELS mpi TIMEOUT 600
+      ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
+  else()
+    add_test(NAME mpi_${scenario}
+      COMMAND bash -c "echo 'mpi_${scenario} SKIPPED: fdaqc was built without MPI (FDAQC_WITH_MPI=OFF or Open MPI not found: apt-get install libopenmpi-dev openmpi-bin)'; exit 77")
+    set_tests_properties(mpi_${scenario} PROPERTIES LABELS mpi SKIP_RETURN_CODE 77)
+  endif()
+endforeach()

@@ -114,6 +114,7 @@ void run_analyze(const LoadedConfig& loaded, const ResolvedPipeline& pipeline,
   options.shard = request.shard;
   options.resume = request.resume;
   options.journal = folder.file("pairs.journal.jsonl");
+  options.engine = request.engine;
   const RunFingerprint fingerprint = make_run_fingerprint(pipeline.resolved, specimens);
   options.fingerprint = &fingerprint;
   const long n = static_cast<long>(specimens.size());
@@ -126,6 +127,13 @@ void run_analyze(const LoadedConfig& loaded, const ResolvedPipeline& pipeline,
   folder.log("pairwise: " + std::to_string(result.records.size()) + " pairs, " +
              std::to_string(result.failed) + " failed, shape preparation " +
              num(std::round(result.shape_prep_ms)) + " ms");
+  if (!result.pairs_per_process.empty()) {
+    std::string counts;
+    for (const long c : result.pairs_per_process)
+      counts += (counts.empty() ? "" : ", ") + std::to_string(c);
+    folder.log("pairwise: pairs computed per MPI rank: " + counts);
+    folder.set_mpi_pairs_per_rank(result.pairs_per_process);
+  }
   if (request.shard.count > 1) {
     folder.log("shard " + std::to_string(request.shard.index) + "/" +
                std::to_string(request.shard.count) + " done; finish with fdaqc merge");

@@ -94,7 +94,81 @@ void parallel_for(int count, int threads, F&& work) {
   if (first_error) std::rethrow_exception(first_error);
 }
 
+// The default engine: the sources are taken in order by `threads` threads of this process.
+class ThreadEngine final : public PairEngine {
+ public:
+  void run(const std::vector<SourceWork>& work, const PairMapper& mapper, int threads,
+           const std::function<void(const PairRecord&)>& accept) override {
+    std::mutex accept_mutex;
+    std::atomic<bool> stop{false};  // the run fails with the first error of `accept`
+    parallel_for(static_cast<int>(work.size()), threads, [&](int k) {
+      mapper.map_source(
+          work[static_cast<size_t>(k)],
+          [&](const PairRecord& r) {
+            std::lock_guard<std::mutex> lock(accept_mutex);
+            if (stop) return;
+            try {
+              accept(r);
+            } catch (...) {
+              stop = true;
+              throw;
+            }
+          },
+          &stop);
+    });
+  }
+};
+
 }  // namespace
+
+PairMapper::PairMapper(const std::vector<Specimen>& specimens, const ResolvedPipeline& pipeline,
+                       int n_samples, bool use_landmarks, int threads)
+    : specimens_(specimens), pipeline_(pipeline), shapes_(specimens.size()) {
+  // Every target is needed by every source, so every shape is prepared once.
+  const auto start = std::chrono::steady_clock::now();
+  parallel_for(static_cast<int>(specimens.size()), threads, [&](int k) {
+    shapes_[static_cast<size_t>(k)] = prepare_shape(specimens[static_cast<size_t>(k)], n_samples,
+                                                    *pipeline.mesher, use_landmarks);
+  });
+  prep_ms_ = ms_since(start);
+}
+
+void PairMapper::map_source(const SourceWork& work,
+                            const std::function<void(const PairRecord&)>& emit,
+                            const std::atomic<bool>* stop) const {
+  const int i = work.source;
+  const PreparedShape& source = shapes_.at(static_cast<size_t>(i));
+  LbsSystems systems = make_lbs_systems(source, *pipeline_.beltrami_solver);
+  for (const int j : work.targets) {
+    if (stop && *stop) return;
+    const PreparedShape& target = shapes_.at(static_cast<size_t>(j));
+    PairRecord r;
+    r.i = i;
+    r.j = j;
+    r.source = source.specimen->id;
+    r.target = specimens_[static_cast<size_t>(j)].id;
+    const auto start = std::chrono::steady_clock::now();
+    try {
+      const PairMapping m =
+          map_pair(source, target, *pipeline_.registrar, *pipeline_.overlap_corrector, systems);
+      const PairOutcome outcome{*source.specimen, *target.specimen, source.mesh.mesh,
+                                m.registration, m.map};
+      r.metrics = evaluate_metrics(pipeline_, outcome, r.error);
+      r.flipped_faces = m.map.flipped_faces;
+      r.iterations = m.map.iterations;
+      r.landmark_residual_max =
+          m.map.landmark_residuals.size() ? m.map.landmark_residuals.maxCoeff() : 0.0;
+      r.status = to_string(m.map.status);
+      r.branch = m.map.branch;
+    } catch (const Error& e) {
+      r.metrics = missing_metrics(pipeline_);
+      r.status = "error";
+      r.error = e.what();
+    }
+    r.ms = std::round(ms_since(start) * 1000.0) / 1000.0;
+    emit(r);
+  }
+}
 
 PairwiseResult run_pairwise(const std::vector<Specimen>& specimens,
                             const ResolvedPipeline& pipeline, const PairwiseOptions& options,
@@ -135,92 +209,55 @@ PairwiseResult run_pairwise(const std::vector<Specimen>& specimens,
     // Resume: rewritten without a torn tail line; new run: truncated to the header.
     write_file_atomic(options.journal, text);
   }
-  std::vector<int> sources;
+  std::vector<SourceWork> work;
   long todo = 0;
   for (int i = 0; i < n; ++i) {
     if (!options.shard.owns_source(i)) continue;
-    int missing = 0;
+    SourceWork w;
+    w.source = i;
     for (int j = 0; j < n; ++j)
-      if (j != i && !done.count({i, j})) ++missing;
-    if (missing > 0) sources.push_back(i);
-    todo += missing;
+      if (j != i && !done.count({i, j})) w.targets.push_back(j);
+    todo += static_cast<long>(w.targets.size());
+    if (!w.targets.empty()) work.push_back(std::move(w));
   }
   if (folder)
     folder->log("pairwise: " + std::to_string(n) + " specimens, " + std::to_string(todo) +
                 " pairs to compute, " + std::to_string(done.size()) + " from the journal");
 
-  // Shapes: every target is needed by every source, so prepare all of them once.
-  std::vector<PreparedShape> shapes(static_cast<size_t>(n));
-  const auto prep_start = std::chrono::steady_clock::now();
-  parallel_for(n, options.threads, [&](int k) {
-    shapes[static_cast<size_t>(k)] =
-        prepare_shape(specimens[static_cast<size_t>(k)], options.n_samples, *pipeline.mesher,
-                      options.use_landmarks);
-  });
-  result.shape_prep_ms = ms_since(prep_start);
+  const PairMapper mapper(specimens, pipeline, options.n_samples, options.use_landmarks,
+                          options.threads);
+  result.shape_prep_ms = mapper.prep_ms();
 
-  std::mutex journal_mutex;
   std::ofstream journal;
-  std::atomic<bool> journal_failed{false};
   if (!options.journal.empty()) {
     journal.open(options.journal, std::ios::app);
     if (!journal)
       throw IOError(options.journal.string() + ": cannot open the journal (" +
                     std::strerror(errno) + ")");
   }
-  parallel_for(static_cast<int>(sources.size()), options.threads, [&](int k) {
-    const int i = sources[static_cast<size_t>(k)];
-    const PreparedShape& source = shapes[static_cast<size_t>(i)];
-    LbsSystems systems = make_lbs_systems(source, *pipeline.beltrami_solver);
-    for (int j = 0; j < n; ++j) {
-      if (journal_failed) return;  // the run fails with the first write error
-      if (j == i || done.count({i, j})) continue;
-      PairRecord r;
-      r.i = i;
-      r.j = j;
-      r.source = source.specimen->id;
-      r.target = specimens[static_cast<size_t>(j)].id;
-      const auto start = std::chrono::steady_clock::now();
-      try {
-        const PairMapping m = map_pair(source, shapes[static_cast<size_t>(j)], *pipeline.registrar,
-                                       *pipeline.overlap_corrector, systems);
-        const PairOutcome outcome{*source.specimen, *shapes[static_cast<size_t>(j)].specimen,
-                                  source.mesh.mesh, m.registration, m.map};
-        r.metrics = evaluate_metrics(pipeline, outcome, r.error);
-        r.flipped_faces = m.map.flipped_faces;
-        r.iterations = m.map.iterations;
-        r.landmark_residual_max =
-            m.map.landmark_residuals.size() ? m.map.landmark_residuals.maxCoeff() : 0.0;
-        r.status = to_string(m.map.status);
-        r.branch = m.map.branch;
-      } catch (const Error& e) {
-        r.metrics = missing_metrics(pipeline);
-        r.status = "error";
-        r.error = e.what();
+  // Every record, wherever it was computed, is journalled here as it arrives (one call at a
+  // time, PairEngine::run), so a killed run resumes from what it had received.
+  auto accept = [&](const PairRecord& r) {
+    if (journal.is_open()) {
+      // Checked per record: a full disk stops the run here, naming the journal and why.
+      errno = 0;
+      journal << journal_line(r) << "\n";
+      journal.flush();
+      if (!journal) {
+        const int err = errno;
+        throw IOError(options.journal.string() + ": write failed (" +
+                      (err ? std::strerror(err) : "stream error") + ")");
       }
-      r.ms = std::round(ms_since(start) * 1000.0) / 1000.0;
-      {
-        std::lock_guard<std::mutex> lock(journal_mutex);
-        if (journal.is_open()) {
-          // Checked per record: a full disk stops the run here, naming the journal and why.
-          errno = 0;
-          journal << journal_line(r) << "\n";
-          journal.flush();
-          if (!journal) {
-            const int err = errno;
-            journal_failed = true;
-            throw IOError(options.journal.string() + ": write failed (" +
-                          (err ? std::strerror(err) : "stream error") + ")");
-          }
-        }
-        records.push_back(r);
-        if (!r.ok() && folder)
-          folder->log("pair " + source.specimen->id + " -> " +
-                      specimens[static_cast<size_t>(j)].id + " failed: " + r.error);
-      }
-      if (progress) progress->advance();
     }
-  });
+    records.push_back(r);
+    if (!r.ok() && folder)
+      folder->log("pair " + r.source + " -> " + r.target + " failed: " + r.error);
+    if (progress) progress->advance();
+  };
+  ThreadEngine threads;
+  PairEngine& engine = options.engine ? *options.engine : threads;
+  engine.run(work, mapper, options.threads, accept);
+  result.pairs_per_process = engine.pairs_per_process();
   std::sort(records.begin(), records.end(), [](const PairRecord& a, const PairRecord& b) {
     return std::tie(a.i, a.j) < std::tie(b.i, b.j);
   });

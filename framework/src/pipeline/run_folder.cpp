@@ -107,6 +107,9 @@ void RunFolder::write_provenance(const std::string& status) const {
   j["command_line"] = provenance_.command_line;
   j["seed"] = provenance_.seed;
   j["threads"] = provenance_.threads;
+  if (provenance_.mpi_ranks > 0) j["mpi_ranks"] = provenance_.mpi_ranks;
+  if (!provenance_.mpi_pairs_per_rank.empty())
+    j["mpi_pairs_per_rank"] = provenance_.mpi_pairs_per_rank;
   j["hardware_threads"] = std::thread::hardware_concurrency();
   j["start_time"] = start_time_;
   j["end_time"] = end_time_;

@@ -17,6 +17,8 @@ struct AnalyzeRequest {
   int threads = 1;
   bool resume = false;
   Shard shard;
+  /// Where the pairs are computed (e.g. the ranks of an MPI job); nullptr = this process.
+  PairEngine* engine = nullptr;
 };
 
 /// Runs the analyze task into `folder` (journal: folder/pairs.journal.jsonl).

@@ -3,8 +3,12 @@
 // registered and mapped. Threads work over source shapes, so each thread factors the μ = 0 LBS
 // system of a source once and reuses it for all its targets. Per-pair results go to a journal (JSON
 // lines) as they finish: a killed run resumes from it and ends with identical results. Work can be
-// split into shards (sources i with i mod n = k) and merged afterwards.
+// split into shards (sources i with i mod n = k) and merged afterwards. Where the sources are
+// computed is a PairEngine: this process's threads by default, or the ranks of an MPI job
+// (fdaqc/mpi/engine.h, docs/scaling.md).
+#include <atomic>
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -79,6 +83,57 @@ struct Shard {
   bool owns_source(int i) const { return i % count == index; }
 };
 
+/// The pairs of one source still to compute: the unit of work of the pairwise engine (the
+/// source's μ = 0 LBS system is factored once for all its targets, docs/method.md §9).
+struct SourceWork {
+  int source = 0;
+  std::vector<int> targets;  ///< in increasing order
+};
+
+/// The prepared shapes of a collection and the per-source computation over them: what every
+/// worker of a pairwise run (a thread, or an MPI rank) runs. Keeps references to `specimens`
+/// and `pipeline`, which must outlive it.
+class PairMapper {
+ public:
+  /// Prepares every shape (resampling, SRVF, meshing) on `threads` threads. Throws InputError
+  /// naming the specimen if one cannot be prepared (invalid outline, landmark count).
+  PairMapper(const std::vector<Specimen>& specimens, const ResolvedPipeline& pipeline,
+             int n_samples, bool use_landmarks, int threads);
+
+  /// Maps the source of `work` to each of its targets, in order, and calls `emit` with each
+  /// pair's record as it finishes. The error of one pair is recorded in its record (status
+  /// "error"), not thrown; what `emit` throws is passed on. Returns early, between two pairs,
+  /// once `stop` is set.
+  void map_source(const SourceWork& work, const std::function<void(const PairRecord&)>& emit,
+                  const std::atomic<bool>* stop = nullptr) const;
+
+  int size() const { return static_cast<int>(shapes_.size()); }
+  const ResolvedPipeline& pipeline() const { return pipeline_; }
+  /// Wall time of the shape preparation.
+  double prep_ms() const { return prep_ms_; }
+
+ private:
+  const std::vector<Specimen>& specimens_;
+  const ResolvedPipeline& pipeline_;
+  std::vector<PreparedShape> shapes_;
+  double prep_ms_ = 0.0;
+};
+
+/// Where the sources of a pairwise run are computed.
+class PairEngine {
+ public:
+  virtual ~PairEngine() = default;
+  /// Computes every pair of `work` (with `mapper` here, and its copies elsewhere) on `threads`
+  /// threads per process, and calls `accept` with each record, one call at a time, as results
+  /// arrive. If `accept` throws, the engine stops its workers and rethrows; a worker that
+  /// cannot go on makes run() throw an Error naming it.
+  virtual void run(const std::vector<SourceWork>& work, const PairMapper& mapper, int threads,
+                   const std::function<void(const PairRecord&)>& accept) = 0;
+  /// Pairs computed by each process of the last run (index = MPI rank); empty when all ran in
+  /// this process.
+  virtual std::vector<long> pairs_per_process() const { return {}; }
+};
+
 struct PairwiseOptions {
   int n_samples = 200;
   bool use_landmarks = true;
@@ -89,6 +144,8 @@ struct PairwiseOptions {
   /// Written as the journal's first line; on resume the journal's header must match it, else
   /// InputError names what changed. Required for resume.
   const RunFingerprint* fingerprint = nullptr;
+  /// Where the pairs are computed; nullptr = on `threads` threads of this process.
+  PairEngine* engine = nullptr;
 };
 
 struct PairwiseResult {
@@ -96,6 +153,9 @@ struct PairwiseResult {
   std::vector<PairRecord> records;  ///< sorted by (i, j)
   int failed = 0;
   double shape_prep_ms = 0.0;  ///< total of meshing + SRVF preparation
+  /// Pairs computed by each process (index = MPI rank), from PairEngine::pairs_per_process();
+  /// empty for a run in one process. Pairs taken from the journal are not counted.
+  std::vector<long> pairs_per_process;
 };
 
 /// Runs every ordered pair owned by the shard. Errors of one pair are recorded, not thrown.

@@ -18,6 +18,9 @@ struct Provenance {
   int seed = 0;
   int threads = 0;
   std::vector<std::pair<std::string, std::string>> extra_dependencies;  ///< e.g. Ceres
+  int mpi_ranks = 0;  ///< ranks of the MPI job (0 = not run under MPI: no "mpi_ranks" key)
+  /// Pairs each MPI rank computed ("mpi_pairs_per_rank"; written when not empty).
+  std::vector<long> mpi_pairs_per_rank;
 };
 
 class RunFolder {
@@ -36,6 +39,10 @@ class RunFolder {
   /// Writes provenance.json with start time now; finish() rewrites it with the end time.
   void start(const Provenance& provenance);
   void finish(const std::string& status);
+  /// Records the pairs each MPI rank computed; written into provenance.json by finish().
+  void set_mpi_pairs_per_rank(std::vector<long> pairs) {
+    provenance_.mpi_pairs_per_rank = std::move(pairs);
+  }
 
   /// Appends a time-stamped line to run.log. Thread-safe.
   void log(const std::string& line);
