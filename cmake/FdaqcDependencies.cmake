@@ -37,6 +37,8 @@ if(FDAQC_WITH_MPI)
     message(STATUS "MPI not found (Debian packages libopenmpi-dev, openmpi-bin): fdaqc runs "
                    "in one process only")
   endif()
+else()
+  message(STATUS "FDAQC_WITH_MPI=OFF: fdaqc runs in one process only")
 endif()
 
 # Ceres is optional: only the ceres_continuous registrar uses it, and that plugin switches

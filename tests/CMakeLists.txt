@@ -31,13 +31,20 @@ add_test(NAME module_graph_rejects_violations
 # mpirun -n 2 and -n 3 against one process, a killed job resumed, a dead rank, failed pairs, a
 # refused task. Open MPI refuses to start as root unless told (CI containers run as root).
 set(FDAQC_MPI_SCENARIOS same resume dead_rank failed_pair refused)
+set(FDAQC_MPI_TEST_ENV OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+                       OMPI_MCA_rmaps_base_oversubscribe=1)
+if(FDAQC_SANITIZE)
+  # Open MPI's memory patcher rewrites entry points that ASan intercepts; its developers
+  # advise switching it off in sanitizer builds (open-mpi/ompi#13069), never in production.
+  list(APPEND FDAQC_MPI_TEST_ENV "OMPI_MCA_memory=^patcher")
+endif()
 foreach(scenario IN LISTS FDAQC_MPI_SCENARIOS)
   if(FDAQC_MPI_FOUND)
     add_test(NAME mpi_${scenario}
       COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi/mpi_e2e.sh $<TARGET_FILE:fdaqc>
               ${MPIEXEC_EXECUTABLE} ${scenario})
     set_tests_properties(mpi_${scenario} PROPERTIES LABELS mpi TIMEOUT 600
-      ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
+      ENVIRONMENT "${FDAQC_MPI_TEST_ENV}")
   else()
     add_test(NAME mpi_${scenario}
       COMMAND bash -c "echo 'mpi_${scenario} SKIPPED: fdaqc was built without MPI (FDAQC_WITH_MPI=OFF or Open MPI not found: apt-get install libopenmpi-dev openmpi-bin)'; exit 77")
