@@ -5,8 +5,9 @@
 # engine) or `mpirun -n P fdaqc analyze CONFIG --threads T`, then checks that its matrices and
 # result tables are byte-identical to those of the first layout. Prints one Markdown table:
 # wall time, CPU time of every process, ms per map, core-ms per map (wall × P × T / maps: what
-# one map costs a core, which must not grow with P), and the parallel efficiency against the
-# first layout (its wall time over this one's, at the same number of cores). The load average
+# one map costs a core, which must not grow with P), CPU ms per map (the same from the CPU time,
+# which a shared machine does not inflate), and the parallel efficiency against the first
+# layout (its wall time over this one's, at the same number of cores). The load average
 # is printed with each row because the machine may be shared.
 set -euo pipefail
 SRC=$(cd "$(dirname "$0")/.." && pwd)
@@ -31,8 +32,8 @@ export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 
 echo "config: $CONFIG"
 echo
-echo "| ranks × threads | engine | maps | wall s | CPU s (all processes) | ms per map | core-ms per map | parallel efficiency | pairs per rank | same results | load average at end |"
-echo "|---|---|---:|---:|---:|---:|---:|---:|---|---|---|"
+echo "| ranks × threads | engine | maps | wall s | CPU s (all processes) | ms per map | core-ms per map | CPU ms per map | parallel efficiency | pairs per rank | same results | load average at end |"
+echo "|---|---|---:|---:|---:|---:|---:|---:|---:|---|---|---|"
 ref="" ref_wall=""
 IFS=, read -ra layouts <<<"$LAYOUTS"
 for layout in "${layouts[@]}"; do
@@ -68,8 +69,8 @@ for layout in "${layouts[@]}"; do
   awk -v l="$P × $T" -v e="$engine" -v m="$maps" -v w="$wall" -v u="$user" -v s="$sys" \
     -v p="$P" -v t="$T" -v rw="$ref_wall" -v c="$counts" -v same="$same" \
     -v load="$(cut -d' ' -f1-3 /proc/loadavg)" 'BEGIN {
-      printf "| %s | %s | %d | %.1f | %.1f | %.1f | %.1f | %.2f | %s | %s | %s |\n", l, e, m, w,
-        u + s, 1e3 * w / m, 1e3 * w * p * t / m, rw / w, c, same, load }'
+      printf "| %s | %s | %d | %.1f | %.1f | %.1f | %.1f | %.1f | %.2f | %s | %s | %s |\n", l, e,
+        m, w, u + s, 1e3 * w / m, 1e3 * w * p * t / m, 1e3 * (u + s) / m, rw / w, c, same, load }'
 done
 [ $KEEP = 1 ] && echo && echo "run folders kept in $WORK"
 exit 0
