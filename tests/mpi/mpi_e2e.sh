@@ -104,7 +104,9 @@ resume | dead_rank)
   make_config "$TMP/in" 5 "" 200  # 25 shapes, 600 pairs at 200 samples: long enough to interrupt
   "$FDAQC" analyze "$TMP/in/run.yaml" --threads 2 --out "$TMP/one" >"$TMP/one.log" 2>&1 ||
     fail "single process: $(tail -3 "$TMP/one.log")"
-  "${MPIRUN[@]}" -n 2 "$FDAQC" analyze "$TMP/in/run.yaml" --threads 1 --out "$TMP/job" \
+  # In a session of its own: when a rank dies, mpirun signals its whole process group, which
+  # must not include this script or ctest. setsid execs mpirun here (no fork), so $! is mpirun.
+  setsid "${MPIRUN[@]}" -n 2 "$FDAQC" analyze "$TMP/in/run.yaml" --threads 1 --out "$TMP/job" \
     >"$TMP/job.log" 2>&1 &
   job=$!
   for _ in $(seq 1 600); do  # until some records are in (at most 60 s)
