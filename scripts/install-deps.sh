@@ -9,6 +9,7 @@ packages=(
   libcairo2-dev fonts-dejavu-core libcli11-dev nlohmann-json3-dev libfftw3-dev
   poppler-utils
   pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib
+  libopenmpi-dev openmpi-bin
 )
 packages+=(clang libclang-rt-14-dev)  # the libFuzzer targets (scripts/fuzz.sh)
 missing=()
