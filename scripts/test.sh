@@ -15,7 +15,9 @@ if [ "${FDAQC_SKIP_FUZZ:-0}" != "1" ]; then
 fi
 if [ "${FDAQC_SKIP_ASAN:-0}" != "1" ]; then
   bash scripts/build.sh asan
+  # The MPI end-to-end tests (label mpi) and the [slow] cases run in the Release pass only:
+  # under the sanitizers they take minutes and reach no code the other tests do not.
   echo "== tests (ASan + UBSan)"
   ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-    ctest --test-dir build/asan --output-on-failure -j "$jobs"
+    ctest --test-dir build/asan --output-on-failure -j "$jobs" -LE mpi
 fi

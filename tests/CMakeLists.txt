@@ -18,7 +18,14 @@ if(FDAQC_FP_TRAP)
 endif()
 add_dependencies(fdaqc_tests fdaqc)
 include(Catch)
-catch_discover_tests(fdaqc_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} PROPERTIES TIMEOUT 900)
+# Test cases tagged [slow] repeat at size what other cases check on small inputs; the
+# sanitizer build leaves them out (they add time there, not code paths).
+if(FDAQC_SANITIZE)
+  catch_discover_tests(fdaqc_tests TEST_SPEC "~[slow]" WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                       PROPERTIES TIMEOUT 900)
+else()
+  catch_discover_tests(fdaqc_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} PROPERTIES TIMEOUT 900)
+endif()
 
 # The module graph: no cycle, every #include of a module is a declared dependency with the
 # right visibility, every declared dependency is used, every source is in its module's list
