@@ -76,8 +76,12 @@ TEST_CASE("every fdaqc command of the README runs as written", "[e2e][readme][sl
         const auto r = fdaqc::test::run_cli(args);
         INFO(r.output);
         CHECK(r.exit_code == 0);
-        if (args.rfind("map data/kew_leaves", 0) == 0)
-          CHECK_THAT(r.output, Catch::Matchers::Contains("d_FDA 0.2698"));
+        if (args.rfind("map data/kew_leaves", 0) == 0) {
+          // The README states d_FDA 0.2650 (4 decimals) for this pair.
+          const auto at = r.output.find("d_FDA ");
+          REQUIRE(at != std::string::npos);
+          CHECK(std::stod(r.output.substr(at + 6)) == Approx(0.2650).margin(5e-5));
+        }
         ++commands;
       }
     } else if (b.language == "yaml" && b.text.rfind("task:", 0) == 0) {

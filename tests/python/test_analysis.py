@@ -1,4 +1,5 @@
 """A small analysis from Python: four Kew leaves of two species."""
+import csv
 import os
 
 import numpy as np
@@ -13,15 +14,18 @@ IDS = ["Acer_Palmatum_27", "Acer_Palmatum_118", "Betula_Pendula_339", "Betula_Pe
 @pytest.fixture(scope="module")
 def small(tmp_path_factory):
     tmp = tmp_path_factory.mktemp("analysis")
-    rows = [l for l in open(KEW).read().splitlines()]
-    header, body = rows[0], {r.split(",")[0]: r for r in rows[1:]}
+    with open(KEW, newline="") as f:
+        rows = list(csv.DictReader(f))
+    body = {r["id"]: r for r in rows}
     images = os.path.join(ROOT, "data", "kew_leaves")
     manifest = tmp / "manifest.csv"
-    with open(manifest, "w") as f:
-        f.write(header + "\n")
+    with open(manifest, "w", newline="") as f:
+        out = csv.DictWriter(f, fieldnames=list(rows[0].keys()))
+        out.writeheader()
         for i in IDS:
-            sid, outline, label = body[i].split(",")
-            f.write("%s,%s,%s\n" % (sid, os.path.join(images, outline), label))
+            row = dict(body[i])
+            row["outline"] = os.path.join(images, row["outline"])
+            out.writerow(row)
     config = {"dataset": {"manifest": str(manifest), "n_samples": 64,
                           "loading": {"image": {"open_radius": 3}}},
               "analysis": {"permutations": 99, "figures": False, "beta_steps": 10}}
