@@ -216,13 +216,22 @@ void write_mds_figure(const analysis::MdsResult& mds, const std::vector<std::str
       if (clusters[k] == c) ++by_label[labels[k]];
     std::vector<std::pair<int, int>> v(by_label.begin(), by_label.end());
     std::stable_sort(v.begin(), v.end(), [](auto& a, auto& b) { return a.second > b.second; });
+    // At most two labels of at most 16 bytes each (cut at a UTF-8 character boundary): long
+    // species names made the legend take two thirds of the figure's width.
+    auto shortened = [](std::string name) {
+      if (name.size() <= 16) return name;
+      size_t cut = 15;
+      while (cut > 0 && (static_cast<unsigned char>(name[cut]) & 0xC0) == 0x80) --cut;
+      return name.substr(0, cut) + "…";
+    };
     std::string s;
-    for (size_t k = 0; k < std::min<size_t>(v.size(), 3); ++k) {
+    for (size_t k = 0; k < std::min<size_t>(v.size(), 2); ++k) {
       const auto l = static_cast<size_t>(v[k].first);
-      s += (k ? ", " : "") + (l < label_names.size() ? label_names[l] : std::to_string(l)) + " " +
+      s += (k ? ", " : "") +
+           shortened(l < label_names.size() ? label_names[l] : std::to_string(l)) + " " +
            std::to_string(v[k].second);
     }
-    return s + (v.size() > 3 ? ", …" : "");
+    return s + (v.size() > 2 ? ", …" : "");
   };
   std::vector<std::string> cluster_names;
   std::vector<viz::RGBA> palette;

@@ -31,8 +31,9 @@ std::string ProgressReporter::format_line(const std::string& label, long done, l
     const bool meaningful = rate > 0 && 20 * fresh >= to_do && elapsed >= 3.0;
     if (meaningful)
       s << " ETA " << static_cast<long>(std::ceil(static_cast<double>(total - done) / rate)) << "s";
-    else
+    else if (20 * fresh < to_do)
       s << " ETA after 5%";
+    // else: 5 % done in under 3 s, a short run; an estimate from so little time would jump.
   } else {
     s << " elapsed " << static_cast<long>(std::ceil(elapsed)) << "s";
   }
