@@ -78,8 +78,14 @@ struct Figure::Impl {
       cairo_set_operator(cr, CAIRO_OPERATOR_OVER);
     }
     const Layout L = layout(p);
-    if (!o.title.empty())
-      p.text(o.title, o.width / 2.0, o.margin, 0.5, 0.0, o.font_size * 1.3, colors::black, true);
+    if (!o.title.empty()) {
+      // A title wider than the figure (long specimen ids on a narrow figure) shrinks to fit.
+      double size = o.font_size * 1.3;
+      const double room = o.width - 2 * o.margin;
+      const double w = p.width(o.title, size, true);
+      if (w > room) size *= room / w;
+      p.text(o.title, o.width / 2.0, o.margin, 0.5, 0.0, size, colors::black, true);
+    }
     // Row bars span the drawn plots of their row (the union of the plot boxes).
     std::map<int, std::pair<double, double>> row_span;
     for (std::size_t i = 0; i < panels.size(); ++i) {
