@@ -14,6 +14,7 @@
 //                        [--set key=value]...   (config overrides, as `fdaqc analyze --set`)
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -74,13 +75,29 @@ std::vector<int> parse_list(const std::string& s) {
 
 // A copy of a manifest with `per_label` specimens (the first ones, in manifest order) of every
 // `label_step`-th label, and absolute outline paths, so it can live in the run's temporary
-// folder. Columns: id,outline,...,label (the Kew leaves manifest).
+// folder.
 fs::path subset_manifest(const fs::path& manifest, int per_label, int label_step,
                          const fs::path& out_dir) {
   std::ifstream in(manifest);
   if (!in) throw std::runtime_error("cannot read " + manifest.string());
   std::string header, line;
   std::getline(in, header);
+  // The label is the column named "label" (the manifest has more columns after it, e.g. the
+  // loading preset), the outline the column named "outline".
+  std::vector<std::string> columns;
+  {
+    std::stringstream hs(header);
+    std::string c;
+    while (std::getline(hs, c, ',')) columns.push_back(c);
+  }
+  const auto column = [&](const std::string& name) {
+    const auto it = std::find(columns.begin(), columns.end(), name);
+    if (it == columns.end())
+      throw std::runtime_error(manifest.string() + ": no column '" + name + "'");
+    return static_cast<size_t>(it - columns.begin());
+  };
+  const size_t label_column = column("label");
+  const size_t outline_column = column("outline");
   std::ostringstream out;
   out << header << "\n";
   std::map<std::string, int> taken;
@@ -91,12 +108,12 @@ fs::path subset_manifest(const fs::path& manifest, int per_label, int label_step
     std::stringstream ss(line);
     std::string x;
     while (std::getline(ss, x, ',')) f.push_back(x);
-    if (f.size() < 3) continue;
-    const std::string label = f.back();
+    if (f.size() <= std::max(label_column, outline_column)) continue;
+    const std::string label = f[label_column];
     const int index =
         label_index.emplace(label, static_cast<int>(label_index.size())).first->second;
     if (index % label_step != 0 || taken[label]++ >= per_label) continue;
-    f[1] = (manifest.parent_path() / f[1]).string();
+    f[outline_column] = (manifest.parent_path() / f[outline_column]).string();
     for (size_t k = 0; k < f.size(); ++k) out << (k ? "," : "") << f[k];
     out << "\n";
   }
