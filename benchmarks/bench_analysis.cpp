@@ -135,6 +135,7 @@ Row run_one(const std::string& name, const LoadedConfig& loaded, int threads, co
   options.use_landmarks = loaded.config.dataset.use_landmarks;
   options.threads = threads;
   options.journal = folder.file("pairs.journal.jsonl");
+  options.registration = pair_registration_options(loaded.config.registration);
   const double w1 = wall_s(), c1 = cpu_s();
   const PairwiseResult result = run_pairwise(specimens, pipeline, options, nullptr, &folder);
   // Shape preparation runs inside run_pairwise, threaded over shapes (its wall time).

@@ -6,7 +6,10 @@
 //   mesh/shape   meshing of one shape (distmesh), and amortised over the n - 1 maps a shape is
 //                the source of in a full analysis of the dataset (n = 48 leaves, 28 wings);
 //   analyse      CHOLMOD symbolic analysis of a source (once per source), amortised likewise;
-//   registration the registrar (shift_sparse_dp by default);
+//   registration the registrar (shift_sparse_dp by default); with one registration per pair
+//                (the analysis default, registration.once_per_pair) i → j for i < j and the
+//                inversion of it for j → i (curve/registration_inverse.h), so the mean is over
+//                both; --once-per-pair 0 registers both directions (the paper);
 //   LBS          the μ = 0 solve of the map (numeric factorisation when the factor cached for
 //                the source is not the μ = 0 one, then two back-substitutions);
 //   correction   everything the corrector does after that solve (μ, truncation, re-solves).
@@ -14,7 +17,7 @@
 // before it). Usage:
 //   fdaqc_bench map [--shapes K] [--n-samples N] [--datasets kew,bee]
 //                   [--corrector NAME] [--corrector-params YAML] [--solver-params YAML]
-//                   [--mesher-params YAML]
+//                   [--mesher-params YAML] [--once-per-pair 1|0]
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -29,6 +32,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "fdaqc/curve/registration_inverse.h"
 #include "fdaqc/io/dataset.h"
 #include "fdaqc/pipeline/map_pair.h"
 #include "fdaqc/qc/beltrami.h"
@@ -123,6 +127,7 @@ int bench_map(int argc, char** argv) {
   int shapes_wanted = 8, n_samples = 200;
   std::string datasets = "kew,bee", corrector_name = "truncate_smooth";
   std::string corrector_params, solver_params, mesher_params;
+  bool once_per_pair = true;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string key = argv[i], value = argv[i + 1];
     if (key == "--shapes")
@@ -139,6 +144,8 @@ int bench_map(int argc, char** argv) {
       solver_params = value;
     else if (key == "--mesher-params")
       mesher_params = value;
+    else if (key == "--once-per-pair")
+      once_per_pair = value != "0";
     else {
       std::fprintf(stderr, "fdaqc_bench map: unknown option '%s'\n", key.c_str());
       return 1;
@@ -212,6 +219,7 @@ int bench_map(int argc, char** argv) {
       TimedSolver solver(*inner_solver);
       std::vector<double> reg_ms, lbs_ms, corr_ms, total_ms, clean_ms, iterations;
       int folded = 0, left = 0, flips_left = 0, fixed_faces_left = 0, left_only_pinned = 0;
+      std::map<std::pair<int, int>, RegistrationResult> forward;  // i → j, i < j
       for (int i = 0; i < k_shapes; ++i) {
         const PreparedShape& src = shapes[static_cast<size_t>(i)];
         solver.systems.clear();  // the previous source's systems are gone with its LbsSystems
@@ -226,7 +234,16 @@ int bench_map(int argc, char** argv) {
           const PreparedShape& tgt = shapes[static_cast<size_t>(j)];
           for (auto* s : solver.systems) s->reset();
           double t0 = cpu_ms();
-          const RegistrationResult r = registrar->register_pair(src.curve, tgt.curve);
+          RegistrationResult r;
+          if (!once_per_pair) {
+            r = registrar->register_pair(src.curve, tgt.curve);
+          } else if (i < j) {
+            r = registrar->register_pair(src.curve, tgt.curve);
+            forward[{i, j}] = r;
+          } else {
+            r = invert_registration(forward.at({j, i}));  // source j came first
+            forward.erase({j, i});
+          }
           reg_ms.push_back(cpu_ms() - t0);
           const MapConstraints c = make_constraints(src, tgt, r);
           t0 = cpu_ms();

@@ -14,7 +14,7 @@ fdaqc_add_module(core
 
 fdaqc_add_module(curve
   SOURCES dp.cpp dp_registration.cpp fft.cpp registration_result.cpp resample.cpp rigid.cpp
-          srvf.cpp warp.cpp boundary_landmarks.cpp
+          srvf.cpp warp.cpp boundary_landmarks.cpp registration_inverse.cpp
   PUBLIC core Eigen3::Eigen
   PRIVATE PkgConfig::FFTW)
 

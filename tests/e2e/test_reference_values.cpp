@@ -4,8 +4,11 @@
 // written in shortest round-trip form, exact doubles otherwise.
 #include <catch2/catch.hpp>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "test_support.h"
 
@@ -51,9 +54,12 @@ TEST_CASE("the small MPEG-7 analysis gives the stored matrices and pair table",
       << ", n_samples: 64}\nmesher: {type: distmesh, params: {}}\n"
       << "analysis: {permutations: 99, figures: false}\n";
   }
+  // The stored values register both directions of every pair (registration.once_per_pair:
+  // false, as the paper).
   const auto out = tmp.path() / "out";
   const auto r = fdaqc::test::run_cli("analyze '" + (tmp.path() / "run.yaml").string() +
-                                      "' --threads 2 --out '" + out.string() + "'");
+                                      "' --threads 2 --set registration.once_per_pair=false " +
+                                      "--out '" + out.string() + "'");
   INFO(r.output);
   REQUIRE(r.exit_code == 0);
   const auto ref = fdaqc::test::source_path("tests/data/reference");
@@ -63,6 +69,38 @@ TEST_CASE("the small MPEG-7 analysis gives the stored matrices and pair table",
   // i, j, source, target, d_fda, d_qc, flipped_faces, iterations, landmark_residual_max, status,
   // branch: everything but the time and the error text.
   CHECK(leading_columns(slurp(out / "pairs.csv"), 11) == slurp(ref / "mpeg7_small_pairs.csv"));
+
+  // One registration per pair (the default): the pairs i → j with i < j are the stored ones,
+  // and j → i has their d_FDA.
+  const auto once = tmp.path() / "once";
+  const auto r1 = fdaqc::test::run_cli("analyze '" + (tmp.path() / "run.yaml").string() +
+                                       "' --threads 2 --out '" + once.string() + "'");
+  INFO(r1.output);
+  REQUIRE(r1.exit_code == 0);
+  std::istringstream stored(leading_columns(slurp(ref / "mpeg7_small_pairs.csv"), 11));
+  std::istringstream got(leading_columns(slurp(once / "pairs.csv"), 11));
+  std::map<std::pair<int, int>, std::string> d_fda;
+  std::string a, b;
+  std::getline(stored, a);
+  std::getline(got, b);
+  int forward = 0, reverse = 0;
+  while (std::getline(stored, a) && std::getline(got, b)) {
+    const int i = std::stoi(a), j = std::stoi(a.substr(a.find(',') + 1));
+    std::vector<std::string> f;
+    std::istringstream fields(b);
+    for (std::string x; std::getline(fields, x, ',');) f.push_back(x);
+    REQUIRE(f.size() == 11);
+    if (i < j) {
+      CHECK(b == a);
+      d_fda[{i, j}] = f[4];
+      ++forward;
+    } else {
+      CHECK(f[4] == d_fda.at({j, i}));  // rows are sorted by (i, j): j → i comes later
+      ++reverse;
+    }
+  }
+  CHECK(forward == 15);
+  CHECK(reverse == 15);
 }
 
 TEST_CASE("the leaf and bee wing mapping experiments give the stored summaries",

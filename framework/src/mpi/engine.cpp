@@ -457,7 +457,8 @@ void serve_analyze(const LoadedConfig& loaded, const ResolvedPipeline& pipeline,
     if (manifest.empty()) throw ConfigError(loaded.file + ": dataset.manifest is not set");
     specimens = io::load_dataset(manifest, loaded.config.dataset.loading);
     mapper = std::make_unique<PairMapper>(specimens, pipeline, loaded.config.dataset.n_samples,
-                                          loaded.config.dataset.use_landmarks, threads);
+                                          loaded.config.dataset.use_landmarks, threads,
+                                          pair_registration_options(loaded.config.registration));
   } catch (...) {
     start_together(false);
     throw;

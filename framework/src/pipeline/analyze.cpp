@@ -116,6 +116,7 @@ void run_analyze(const LoadedConfig& loaded, const ResolvedPipeline& pipeline,
   options.resume = request.resume;
   options.journal = folder.file("pairs.journal.jsonl");
   options.engine = request.engine;
+  options.registration = pair_registration_options(loaded.config.registration);
   const RunFingerprint fingerprint = make_run_fingerprint(pipeline.resolved, specimens);
   options.fingerprint = &fingerprint;
   const long n = static_cast<long>(specimens.size());

@@ -181,6 +181,9 @@ RunFingerprint make_run_fingerprint(const YAML::Node& resolved,
     for (const char* key :
          {"threads", "task", "analysis", "clusterer", "inspect", "map", "morph", "figures"})
       f.config.erase(key);
+    // The cache size changes how often a registration is computed again, never its result.
+    if (f.config.contains("registration") && f.config["registration"].is_object())
+      f.config["registration"].erase("pair_cache_mb");
     // The dataset is compared by content (ids and hashes), not by where its manifest lies.
     if (f.config.contains("dataset") && f.config["dataset"].is_object()) {
       f.config["dataset"].erase("manifest");

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <sstream>
+#include <utility>
 
 #include "fdaqc/core/errors.h"
 #include "fdaqc/core/stopwatch.h"
@@ -84,6 +85,24 @@ MapConstraints make_constraints(const PreparedShape& source, const PreparedShape
   c.landmark_vertices = source.mesh.mesh.landmark_vertices;
   c.landmark_targets = target.landmarks;
   return c;
+}
+
+PairMapping map_registered_pair(const PreparedShape& source, const PreparedShape& target,
+                                RegistrationResult registration, const OverlapCorrector& corrector,
+                                LbsSystems& systems) {
+  PairMapping out;
+  out.registration = std::move(registration);
+  if (!std::isfinite(out.registration.distance))
+    throw SolverError("registration of '" + source.specimen->id + "' onto '" + target.specimen->id +
+                      "' gave a non-finite distance");
+  const auto start = std::chrono::steady_clock::now();
+  const MapConstraints constraints = make_constraints(source, target, out.registration);
+  out.map = corrector.correct(constraints, systems);
+  out.timings.map_ms = ms_since(start);
+  if (!std::isfinite(out.map.mean_abs_mu))
+    throw SolverError("QC map of '" + source.specimen->id + "' onto '" + target.specimen->id +
+                      "' gave a non-finite mean |mu|");
+  return out;
 }
 
 LbsSystems make_lbs_systems(const PreparedShape& source, const BeltramiSolver& solver) {

@@ -6,10 +6,12 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <exception>
 #include <fstream>
 #include <iostream>
 #include <limits>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <set>
 #include <thread>
@@ -20,6 +22,7 @@
 #include "fdaqc/core/errors.h"
 #include "fdaqc/core/record_io.h"
 #include "fdaqc/core/stopwatch.h"
+#include "fdaqc/curve/registration_inverse.h"
 #include "fdaqc/pipeline/fingerprint.h"
 #include "fdaqc/pipeline/interrupt.h"
 #include "fdaqc/pipeline/progress.h"
@@ -133,9 +136,113 @@ class ThreadEngine final : public PairEngine {
 
 }  // namespace
 
+// The registrations a → b (a < b) of one process, each kept from when it is first needed (by
+// a → b or by b → a, whichever comes first) until both directions have taken it. The first
+// thread to ask for a pair registers it; another asking meanwhile waits for that result instead
+// of registering it twice. When the entries exceed the memory budget, those whose reverse
+// direction comes latest (largest b: sources are handed out in increasing order) are dropped; a
+// dropped pair is registered again if asked for, with the same result, so nothing but the time
+// depends on the budget, the threads, the ranks or the order of the work.
+class PairRegistrationCache {
+ public:
+  PairRegistrationCache(int n, std::size_t budget)
+      : n_(n), budget_(budget), registered_once_(static_cast<size_t>(n) * n, false) {}
+
+  // The registration a → b (a < b): computed by `compute` unless kept or being computed.
+  // `direction` is 0 for a → b and 1 for b → a; the entry is released once both were taken.
+  // An Error thrown by `compute` is kept and rethrown to both directions.
+  template <class F>
+  RegistrationResult get(int a, int b, int direction, F&& compute) {
+    std::shared_ptr<Entry> entry;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      auto& slot = entries_[{b, a}];
+      if (!slot) slot = std::make_shared<Entry>();
+      entry = slot;
+    }
+    {
+      std::lock_guard<std::mutex> lock(entry->mutex);
+      if (!entry->ready) {
+        try {
+          entry->result = compute();
+        } catch (const Error&) {
+          entry->error = std::current_exception();
+        }
+        std::lock_guard<std::mutex> lock(mutex_);
+        entry->ready = true;
+        ++registered_;
+        auto seen = registered_once_[static_cast<size_t>(a) * n_ + b];
+        if (seen) ++repeated_;
+        seen = true;
+        entry->bytes =
+            kEntryOverhead + static_cast<std::size_t>(entry->result.gamma.size()) * sizeof(double);
+        bytes_ += entry->bytes;
+      }
+    }
+    RegistrationResult result;
+    std::exception_ptr error;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      entry->taken |= 1 << direction;
+      result = entry->result;
+      error = entry->error;
+      auto it = entries_.find({b, a});
+      if (it != entries_.end() && it->second == entry && entry->taken == 3) drop(it);
+      // Over budget: drop the finished entries whose reverse direction is furthest away.
+      for (auto last = entries_.end(); bytes_ > budget_ && last != entries_.begin();) {
+        --last;
+        if (!last->second->ready || last->second->bytes == 0) continue;
+        last = drop(last);
+      }
+      if (direction == 1) ++derived_;
+    }
+    if (error) std::rethrow_exception(error);
+    return result;
+  }
+
+  PairMapper::RegistrationCounts counts() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return {registered_, repeated_, derived_};
+  }
+
+ private:
+  // RegistrationResult without its warp, the map node and the shared entry (approximate).
+  static constexpr std::size_t kEntryOverhead = 384;
+
+  struct Entry {
+    std::mutex mutex;  // held while the registration is computed
+    bool ready = false;
+    int taken = 0;  // bit 0: a → b taken, bit 1: b → a taken
+    std::size_t bytes = 0;
+    RegistrationResult result;
+    std::exception_ptr error;
+  };
+  using Map = std::map<std::pair<int, int>, std::shared_ptr<Entry>>;  // key (b, a)
+
+  Map::iterator drop(Map::iterator it) {
+    bytes_ -= it->second->bytes;
+    it->second->bytes = 0;  // a thread still holding it no longer counts it
+    return entries_.erase(it);
+  }
+
+  const int n_;
+  const std::size_t budget_;
+  mutable std::mutex mutex_;
+  Map entries_;
+  std::vector<bool> registered_once_;  // [a·n + b]: a → b was registered before (statistics)
+  std::size_t bytes_ = 0;
+  long registered_ = 0, repeated_ = 0, derived_ = 0;
+};
+
 PairMapper::PairMapper(const std::vector<Specimen>& specimens, const ResolvedPipeline& pipeline,
-                       int n_samples, bool use_landmarks, int threads)
-    : specimens_(specimens), pipeline_(pipeline), shapes_(specimens.size()) {
+                       int n_samples, bool use_landmarks, int threads,
+                       const PairRegistrationOptions& registration)
+    : specimens_(specimens),
+      pipeline_(pipeline),
+      shapes_(specimens.size()),
+      registration_options_(registration),
+      cache_(std::make_unique<PairRegistrationCache>(static_cast<int>(specimens.size()),
+                                                     registration.cache_bytes)) {
   // Every target is needed by every source, so every shape is prepared once.
   const auto start = std::chrono::steady_clock::now();
   parallel_for(static_cast<int>(specimens.size()), threads, [&](int k) {
@@ -143,6 +250,21 @@ PairMapper::PairMapper(const std::vector<Specimen>& specimens, const ResolvedPip
                                                     *pipeline.mesher, use_landmarks);
   });
   prep_ms_ = ms_since(start);
+}
+
+PairMapper::~PairMapper() = default;
+
+PairMapper::RegistrationCounts PairMapper::registration_counts() const { return cache_->counts(); }
+
+RegistrationResult PairMapper::registration(int i, int j) const {
+  const int a = std::min(i, j), b = std::max(i, j);
+  // The only place the pairwise run registers a pair (both engines, every direction).
+  auto compute = [&] {
+    return pipeline_.registrar->register_pair(shapes_.at(static_cast<size_t>(a)).curve,
+                                              shapes_.at(static_cast<size_t>(b)).curve);
+  };
+  const RegistrationResult forward = cache_->get(a, b, i < j ? 0 : 1, compute);
+  return i < j ? forward : invert_registration(forward);
 }
 
 void PairMapper::map_source(const SourceWork& work,
@@ -162,8 +284,11 @@ void PairMapper::map_source(const SourceWork& work,
     r.target = specimens_[static_cast<size_t>(j)].id;
     const auto start = std::chrono::steady_clock::now();
     try {
-      const PairMapping m =
-          map_pair(source, target, *pipeline_.registrar, *pipeline_.overlap_corrector, systems);
+      const PairMapping m = registration_options_.once_per_pair
+                                ? map_registered_pair(source, target, registration(i, j),
+                                                      *pipeline_.overlap_corrector, systems)
+                                : map_pair(source, target, *pipeline_.registrar,
+                                           *pipeline_.overlap_corrector, systems);
       const PairOutcome outcome{*source.specimen, *target.specimen, source.mesh.mesh,
                                 m.registration, m.map};
       r.metrics = evaluate_metrics(pipeline_, outcome, r.error);
@@ -238,7 +363,7 @@ PairwiseResult run_pairwise(const std::vector<Specimen>& specimens,
                 " pairs to compute, " + std::to_string(done.size()) + " from the journal");
 
   const PairMapper mapper(specimens, pipeline, options.n_samples, options.use_landmarks,
-                          options.threads);
+                          options.threads, options.registration);
   result.shape_prep_ms = mapper.prep_ms();
   if (stop_requested()) throw_interrupted(0, todo, options, folder);
   // The rate (and ETA) counts only the pairs computed from here; kept pairs count as done.
@@ -278,6 +403,13 @@ PairwiseResult run_pairwise(const std::vector<Specimen>& specimens,
   PairEngine& engine = options.engine ? *options.engine : threads;
   engine.run(work, mapper, options.threads, accept);
   result.pairs_per_process = engine.pairs_per_process();
+  if (folder && options.registration.once_per_pair) {
+    const PairMapper::RegistrationCounts c = mapper.registration_counts();
+    folder->log("pairwise: one registration per pair: " + std::to_string(c.registered) +
+                " registered here (" + std::to_string(c.repeated) +
+                " again after the cache dropped them), " + std::to_string(c.derived) +
+                " reverse directions derived");
+  }
   if (stop_requested()) {
     journal.close();  // every finished pair is in the journal (flushed per record)
     if (progress) progress->finish();

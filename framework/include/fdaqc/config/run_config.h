@@ -179,6 +179,24 @@ struct FiguresConfig {
   }
 };
 
+/// How a pairwise run registers the two directions of a pair (docs/registration.md "One
+/// registration per unordered pair").
+struct RegistrationOptions {
+  /// j → i is the inverse of the registration i → j (i < j), so d_FDA(i, j) = d_FDA(j, i);
+  /// false registers both directions (the paper).
+  bool once_per_pair = true;
+  /// Memory (MiB) for i → j results kept until their j → i is mapped; only speed depends on it.
+  int pair_cache_mb = 256;
+  template <class V>
+  void visit(V& v) {
+    v.field("once_per_pair", once_per_pair,
+            "derive j -> i from the registration i -> j (i < j) instead of registering it");
+    v.field("pair_cache_mb", pair_cache_mb,
+            "memory (MiB) for registrations waiting for their reverse direction (speed only)",
+            config::Range{0, 1048576});
+  }
+};
+
 struct RunConfig {
   std::string task = "inspect";  ///< inspect | map | morph | analyze
   DatasetConfig dataset;
@@ -188,6 +206,7 @@ struct RunConfig {
   MorphTaskOptions morph;
   FiguresConfig figures;
   config::PluginSlot registrar{"shift_sparse_dp", {}, {}, "registrar"};
+  RegistrationOptions registration;
   config::PluginSlot mesher{"distmesh", {}, {}, "mesher"};
   config::PluginSlot beltrami_solver{"lbs_cholmod", {}, {}, "beltrami_solver"};
   config::PluginSlot overlap_corrector{"truncate_smooth", {}, {}, "overlap_corrector"};
@@ -206,6 +225,7 @@ struct RunConfig {
     v.field("morph", morph, "options of the morph task");
     v.field("figures", figures, "how figures are drawn (size, dpi, font, formats, colour maps)");
     v.field("registrar", registrar, "boundary registrar plugin (fdaqc plugins)");
+    v.field("registration", registration, "how the two directions of a pair are registered");
     v.field("mesher", mesher, "mesher plugin");
     v.field("beltrami_solver", beltrami_solver, "Linear Beltrami Solver plugin");
     v.field("overlap_corrector", overlap_corrector, "overlap corrector plugin");

@@ -55,6 +55,13 @@ PairMapping map_pair(const PreparedShape& source, const PreparedShape& target,
                      const CurveRegistrar& registrar, const OverlapCorrector& corrector,
                      LbsSystems& systems);
 
+/// Maps source → target with a given `registration` of the pair (e.g. one derived from the
+/// reverse direction, curve/registration_inverse.h): the steps of map_pair() after the
+/// registration. Throws SolverError naming the pair for a non-finite distance or mean |μ|.
+PairMapping map_registered_pair(const PreparedShape& source, const PreparedShape& target,
+                                RegistrationResult registration, const OverlapCorrector& corrector,
+                                LbsSystems& systems);
+
 /// The LbsSystems of a prepared source shape. The result refers to `source.mesh` and to
 /// `solver`: both must outlive it (temporaries are refused at compile time).
 LbsSystems make_lbs_systems(const PreparedShape& source, const BeltramiSolver& solver);

@@ -7,8 +7,10 @@
 // computed is a PairEngine: this process's threads by default, or the ranks of an MPI job
 // (fdaqc/mpi/engine.h, docs/scaling.md).
 #include <atomic>
+#include <cstddef>
 #include <filesystem>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -90,6 +92,27 @@ struct SourceWork {
   std::vector<int> targets;  ///< in increasing order
 };
 
+/// How the two directions of a pair are registered (config `registration`,
+/// docs/registration.md "One registration per unordered pair").
+struct PairRegistrationOptions {
+  /// j → i (i < j) is invert_registration() of i → j; false: both directions are registered.
+  bool once_per_pair = true;
+  /// Memory for i → j results kept until their j → i is mapped. A result dropped for lack of
+  /// room is registered again when needed (the same deterministic result), so only the time
+  /// depends on it.
+  std::size_t cache_bytes = std::size_t{256} << 20;
+};
+
+/// The options of the config's `registration` section.
+inline PairRegistrationOptions pair_registration_options(const RegistrationOptions& config) {
+  PairRegistrationOptions o;
+  o.once_per_pair = config.once_per_pair;
+  o.cache_bytes = static_cast<std::size_t>(config.pair_cache_mb) << 20;
+  return o;
+}
+
+class PairRegistrationCache;
+
 /// The prepared shapes of a collection and the per-source computation over them: what every
 /// worker of a pairwise run (a thread, or an MPI rank) runs. Keeps references to `specimens`
 /// and `pipeline`, which must outlive it.
@@ -98,7 +121,9 @@ class PairMapper {
   /// Prepares every shape (resampling, SRVF, meshing) on `threads` threads. Throws InputError
   /// naming the specimen if one cannot be prepared (invalid outline, landmark count).
   PairMapper(const std::vector<Specimen>& specimens, const ResolvedPipeline& pipeline,
-             int n_samples, bool use_landmarks, int threads);
+             int n_samples, bool use_landmarks, int threads,
+             const PairRegistrationOptions& registration = {});
+  ~PairMapper();
 
   /// Maps the source of `work` to each of its targets, in order, and calls `emit` with each
   /// pair's record as it finishes. The error of one pair is recorded in its record (status
@@ -112,11 +137,27 @@ class PairMapper {
   /// Wall time of the shape preparation.
   double prep_ms() const { return prep_ms_; }
 
+  /// Registrations run by this mapper so far: `registered` by the registrar (with
+  /// once_per_pair, `repeated` of them a second time because the cache had dropped the result),
+  /// `derived` by inversion.
+  struct RegistrationCounts {
+    long registered = 0;
+    long repeated = 0;
+    long derived = 0;
+  };
+  RegistrationCounts registration_counts() const;
+
  private:
+  // The registration of the ordered pair (i, j): registered, or with once_per_pair the
+  // registration min → max (cached or computed here) for i < j and its inverse for i > j.
+  RegistrationResult registration(int i, int j) const;
+
   const std::vector<Specimen>& specimens_;
   const ResolvedPipeline& pipeline_;
   std::vector<PreparedShape> shapes_;
   double prep_ms_ = 0.0;
+  PairRegistrationOptions registration_options_;
+  std::unique_ptr<PairRegistrationCache> cache_;  ///< shared by the threads of map_source()
 };
 
 /// Where the sources of a pairwise run are computed.
@@ -146,6 +187,7 @@ struct PairwiseOptions {
   const RunFingerprint* fingerprint = nullptr;
   /// Where the pairs are computed; nullptr = on `threads` threads of this process.
   PairEngine* engine = nullptr;
+  PairRegistrationOptions registration;  ///< one registration per unordered pair, or two
 };
 
 struct PairwiseResult {
