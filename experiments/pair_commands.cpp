@@ -12,6 +12,7 @@
 #include "fdaqc/core/atomic_file.h"
 #include "fdaqc/core/errors.h"
 #include "fdaqc/core/stopwatch.h"
+#include "fdaqc/curve/resample.h"
 #include "fdaqc/io/dataset.h"
 #include "fdaqc/pipeline/figures.h"
 #include "fdaqc/pipeline/map_pair.h"
@@ -42,6 +43,14 @@ LoadedConfig pair_config(const PairRequest& r) {
 
 std::string num(double x) { return config::shortest_double(x); }
 
+/// The points of `curve`'s outline at the arc parameters `t` (boundary landmarks, for figures).
+Points2 on_outline(const SrvfCurve& curve, const std::vector<double>& t) {
+  Points2 p(static_cast<Eigen::Index>(t.size()), 2);
+  for (size_t k = 0; k < t.size(); ++k)
+    p.row(static_cast<Eigen::Index>(k)) = point_at_arc_parameter(curve.outline, t[k]).transpose();
+  return p;
+}
+
 }  // namespace
 
 void add_register_command(CLI::App& app) {
@@ -67,7 +76,9 @@ void add_register_command(CLI::App& app) {
     const SrvfCurve ca = prepare_srvf_curve(a.outline, n);
     const SrvfCurve cb = prepare_srvf_curve(b.outline, n);
     const auto start = std::chrono::steady_clock::now();
-    const RegistrationResult res = pipeline.registrar->register_pair(ca, cb);
+    const std::vector<double> la = boundary_arc_parameters(a, ca);
+    const std::vector<double> lb = boundary_arc_parameters(b, cb);
+    const RegistrationResult res = register_specimens(*pipeline.registrar, a, ca, la, b, cb, lb);
     const double ms = ms_since(start);
     const Points2 matched = boundary_targets(res, cb);
     const Eigen::VectorXd u = res.correspondence_at_samples();
@@ -83,6 +94,7 @@ void add_register_command(CLI::App& app) {
       j["inner_product"] = res.inner_product;
       j["distance"] = res.distance;
       j["status"] = to_string(res.status);
+      j["boundary_landmarks"] = la.size();
       j["time_ms"] = ms;
       nlohmann::json corr = nlohmann::json::array();
       for (int i = 0; i < n; ++i)
@@ -99,8 +111,9 @@ void add_register_command(CLI::App& app) {
                 << num(res.inner_product) << ")\n"
                 << "shift          " << res.shift_samples << " samples (" << num(res.shift) << ")\n"
                 << "rotation       " << num(res.rotation * 180.0 / M_PI) << " deg\n"
-                << "status         " << to_string(res.status) << "\n"
-                << "time           " << num(std::round(ms * 1000) / 1000) << " ms\n";
+                << "status         " << to_string(res.status) << "\n";
+      if (!la.empty()) std::cout << "constraints    " << la.size() << " boundary landmark pairs\n";
+      std::cout << "time           " << num(std::round(ms * 1000) / 1000) << " ms\n";
     }
     if (!r.out.empty()) {
       RunFolder folder(r.out);
@@ -114,7 +127,8 @@ void add_register_command(CLI::App& app) {
       write_file_atomic(folder.file("correspondence.csv"), csv.str());
       write_correspondence_figure(ca, cb, res,
                                   a.id + " → " + b.id + " (" + loaded.config.registrar.type + ")",
-                                  folder.file("figures/correspondence"), loaded.config.figures);
+                                  folder.file("figures/correspondence"), loaded.config.figures,
+                                  on_outline(ca, la), on_outline(cb, lb));
       folder.log("register " + a.id + " -> " + b.id + ": d_FDA " + num(res.distance));
       if (!r.json) std::cerr << "fdaqc: results in " << r.out << "\n";
     }

@@ -232,4 +232,15 @@ RegistrationResult CeresContinuousRegistrar::register_pair(const SrvfCurve& sour
   return result;
 }
 
+RegistrationResult CeresContinuousRegistrar::register_constrained(
+    const SrvfCurve& source, const SrvfCurve& target, const BoundaryLandmarks& landmarks,
+    const std::string& who) const {
+  if (landmarks.empty() && landmarks.target.empty()) return register_pair(source, target);
+  RegistrationResult result = initializer_->register_constrained(source, target, landmarks, who);
+  result.message = "ceres_continuous: boundary landmarks, the constrained result of " +
+                   options_.initializer + " without the smooth warp refinement (" + result.message +
+                   ")";
+  return result;
+}
+
 }  // namespace fdaqc

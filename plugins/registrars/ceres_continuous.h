@@ -59,6 +59,12 @@ class CeresContinuousRegistrar : public CurveRegistrar {
   static std::string library_version();
   ~CeresContinuousRegistrar() override;
   RegistrationResult register_pair(const SrvfCurve& source, const SrvfCurve& target) const override;
+  /// Boundary landmarks: the initialiser's constrained registration (its segment-wise DP),
+  /// returned as it is. The smooth warp correction is not run: its log-slope u(t) is
+  /// normalised over the whole curve and would move the correspondence off the landmark pairs.
+  RegistrationResult register_constrained(const SrvfCurve& source, const SrvfCurve& target,
+                                          const BoundaryLandmarks& landmarks,
+                                          const std::string& who) const override;
 
  private:
   Options options_;

@@ -5,6 +5,7 @@
 #include <numeric>
 #include <vector>
 
+#include "fdaqc/curve/boundary_landmarks.h"
 #include "fdaqc/curve/dp_registration.h"
 
 namespace fdaqc {
@@ -85,6 +86,17 @@ RegistrationResult FullDpRegistrar::register_pair(const SrvfCurve& source,
   RegistrationResult result = solver.make_result(best);
   result.message = "full_dp: " + std::to_string(n) + " seeds, top " + std::to_string(k) +
                    " converged, " + std::to_string(solver.dp_calls()) + " DPs";
+  return result;
+}
+
+RegistrationResult FullDpRegistrar::register_constrained(const SrvfCurve& source,
+                                                         const SrvfCurve& target,
+                                                         const BoundaryLandmarks& landmarks,
+                                                         const std::string& who) const {
+  if (landmarks.empty() && landmarks.target.empty()) return register_pair(source, target);
+  RegistrationResult result = register_with_boundary_landmarks(source, target, landmarks, kernel_,
+                                                               std::max(1, options_.rounds), who);
+  result.message = "full_dp: " + result.message;
   return result;
 }
 

@@ -4,6 +4,7 @@
 // top-k seeds are iterated until the score stops improving. The reference ("gold") registrar the
 // others are scored against: the best fixed point of the rotation/warp coordinate ascent
 // over all seeds (up to the top-k cut, see docs/registration.md).
+#include <string>
 #include <vector>
 
 #include "fdaqc/config/fields.h"
@@ -50,6 +51,11 @@ class FullDpRegistrar : public CurveRegistrar {
 
   explicit FullDpRegistrar(const Options& options);
   RegistrationResult register_pair(const SrvfCurve& source, const SrvfCurve& target) const override;
+  /// Boundary landmarks: the segment-wise DP of register_with_boundary_landmarks() (same step
+  /// set, `rounds` DP + rotation-refit rounds) instead of the seed search.
+  RegistrationResult register_constrained(const SrvfCurve& source, const SrvfCurve& target,
+                                          const BoundaryLandmarks& landmarks,
+                                          const std::string& who) const override;
 
  private:
   Options options_;

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <vector>
 
+#include "fdaqc/curve/boundary_landmarks.h"
 #include "fdaqc/curve/dp_registration.h"
 
 namespace fdaqc {
@@ -147,6 +148,17 @@ RegistrationResult ShiftSparseDpRegistrar::register_pair(const SrvfCurve& source
   }
   RegistrationResult result = solver.make_result(best);
   result.message = "shift_sparse_dp: " + std::to_string(solver.dp_calls()) + " DPs";
+  return result;
+}
+
+RegistrationResult ShiftSparseDpRegistrar::register_constrained(const SrvfCurve& source,
+                                                                const SrvfCurve& target,
+                                                                const BoundaryLandmarks& landmarks,
+                                                                const std::string& who) const {
+  if (landmarks.empty() && landmarks.target.empty()) return register_pair(source, target);
+  RegistrationResult result = register_with_boundary_landmarks(
+      source, target, landmarks, kernel_, std::max(1, options_.final_rounds), who);
+  result.message = "shift_sparse_dp: " + result.message;
   return result;
 }
 

@@ -2,6 +2,7 @@
 // shift_sparse_dp (docs/method.md §3.5.2): the paper's simplified seed search done right:
 // (a) best rigid seed + DP, (b) full DPs on a sparse subset of seeds, (c) seed hill-climbing
 // (s±1, s±2, ...) around the best candidates with strip DPs; the best of all is returned.
+#include <string>
 #include <vector>
 
 #include "fdaqc/config/fields.h"
@@ -76,6 +77,11 @@ class ShiftSparseDpRegistrar : public CurveRegistrar {
 
   explicit ShiftSparseDpRegistrar(const Options& options);
   RegistrationResult register_pair(const SrvfCurve& source, const SrvfCurve& target) const override;
+  /// Boundary landmarks: the segment-wise DP of register_with_boundary_landmarks() (same step
+  /// set, `final_rounds` DP + rotation-refit rounds) instead of the seed search.
+  RegistrationResult register_constrained(const SrvfCurve& source, const SrvfCurve& target,
+                                          const BoundaryLandmarks& landmarks,
+                                          const std::string& who) const override;
 
  private:
   Options options_;

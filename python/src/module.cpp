@@ -202,7 +202,8 @@ py::dict register_pair(const Specimen& a, const Specimen& b, const ConfigRequest
     ca = prepare_srvf_curve(a.outline, n);
     cb = prepare_srvf_curve(b.outline, n);
     const auto start = std::chrono::steady_clock::now();
-    res = pipeline.registrar->register_pair(ca, cb);
+    res = register_specimens(*pipeline.registrar, a, ca, boundary_arc_parameters(a, ca), b, cb,
+                             boundary_arc_parameters(b, cb));
     ms = ms_since(start);
   }
   d["registrar"] = registrar;

@@ -412,6 +412,61 @@ Specimen load_entry(const Entry& e, Cache& cache, SpecimenLoadNote& note) {
     note.reversed = true;
     for (int& i : outline_idx) i = reversed_index(i, static_cast<int>(curve.size()));
   }
+  // Landmarks on the outline (dataset.boundary_landmarks): registration constraints, taken out
+  // of the interior landmarks before these are checked (they would lie on the boundary).
+  Points2 boundary(0, 2);
+  if (!o.boundary_landmarks.empty() && o.use_landmarks) {
+    const BoundaryLandmarkOptions& bo = o.boundary_landmarks;
+    if (bo.outline_landmarks) {
+      if (outline_idx.empty())
+        throw InputError(
+            "dataset.boundary_landmarks.outline_landmarks is set but the specimen has no "
+            "outline_landmarks (manifest column)");
+      boundary.resize(static_cast<Eigen::Index>(outline_idx.size()), 2);
+      for (size_t k = 0; k < outline_idx.size(); ++k)
+        boundary.row(static_cast<Eigen::Index>(k)) = curve.points.row(outline_idx[k]);
+    }
+    const std::vector<int> idx =
+        expand_index_list(bo.landmarks, "dataset.boundary_landmarks.landmarks");
+    const double len = perimeter(curve);
+    std::vector<bool> on_outline(static_cast<size_t>(lm.size()), false);
+    for (const int i : idx) {
+      if (i >= lm.size())
+        throw InputError(lm_where + ": dataset.boundary_landmarks.landmarks lists landmark index " +
+                         std::to_string(i) + " but the specimen has " + std::to_string(lm.size()) +
+                         " landmarks (indices are 0-based)");
+      if (landmark_missing(lm, i) || !lm.points.row(i).allFinite())
+        throw InputError(lm_where + ": boundary landmark index " + std::to_string(i) +
+                         " is missing; registration needs every boundary landmark");
+      const Vec2 p = lm.points.row(i).transpose();
+      const double d = std::abs(signed_distance_to_outline(curve, p));
+      if (d > bo.tolerance * len) {
+        std::ostringstream msg;
+        msg.precision(4);
+        msg << lm_where << ": boundary landmark index " << i << " (" << p.x() << ", " << p.y()
+            << ") is " << d << " from the outline (" << d / len
+            << " of the perimeter), more than dataset.boundary_landmarks.tolerance = "
+            << bo.tolerance;
+        throw InputError(msg.str());
+      }
+      boundary.conservativeResize(boundary.rows() + 1, 2);
+      boundary.row(boundary.rows() - 1) = p.transpose();
+      on_outline[static_cast<size_t>(i)] = true;
+    }
+    if (!idx.empty()) {
+      Landmarks interior;
+      std::vector<Eigen::Index> keep;
+      for (Eigen::Index i = 0; i < lm.size(); ++i)
+        if (!on_outline[static_cast<size_t>(i)]) keep.push_back(i);
+      interior.points.resize(static_cast<Eigen::Index>(keep.size()), 2);
+      for (size_t k = 0; k < keep.size(); ++k) {
+        interior.points.row(static_cast<Eigen::Index>(k)) = lm.points.row(keep[k]);
+        interior.missing.push_back(landmark_missing(lm, keep[k]));
+        if (!lm.names.empty()) interior.names.push_back(lm.names[static_cast<size_t>(keep[k])]);
+      }
+      lm = std::move(interior);
+    }
+  }
   // Every landmark is a fixed vertex of the mesh and a constraint of each map: a limit keeps
   // a mistaken file (a whole outline given as landmarks) from hours of meshing.
   if (const Eigen::Index limit = max_landmarks(); lm.size() > limit)
@@ -437,6 +492,7 @@ Specimen load_entry(const Entry& e, Cache& cache, SpecimenLoadNote& note) {
   sp.outline = std::move(curve);
   sp.landmarks = std::move(lm);
   sp.outline_landmark_indices = std::move(outline_idx);
+  sp.boundary_landmarks = std::move(boundary);
   sp.frame = frame;
   return sp;
 }
@@ -640,6 +696,12 @@ std::vector<Specimen> load_dataset(const fs::path& manifest, const DatasetOption
                        " outline landmarks but specimen '" + first.id + "' (line " +
                        std::to_string(lines.front()) + ") has " +
                        std::to_string(first.outline_landmark_indices.size()));
+    if (s.boundary_landmarks.rows() != first.boundary_landmarks.rows())
+      throw InputError(prefix_of(m.table, row, e.id) + "has " +
+                       std::to_string(s.boundary_landmarks.rows()) +
+                       " boundary landmarks but specimen '" + first.id + "' (line " +
+                       std::to_string(lines.front()) + ") has " +
+                       std::to_string(first.boundary_landmarks.rows()));
   }
   if (options.mixed_units == "error") {
     // All specimens scaled (by any source), or all in raw pixel/file units.

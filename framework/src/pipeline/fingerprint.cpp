@@ -168,6 +168,15 @@ std::string specimen_content_hash(const Specimen& s) {
   h.integer(static_cast<std::int64_t>(s.outline_landmark_indices.size()));
   for (int k : s.outline_landmark_indices) h.integer(k);
   h.number(s.scale);
+  // Boundary landmarks (registration constraints); hashed only when present, so runs without
+  // them keep their fingerprint.
+  if (const Points2& b = s.boundary_landmarks; b.rows() > 0) {
+    h.integer(b.rows());
+    for (Eigen::Index i = 0; i < b.rows(); ++i) {
+      h.number(b(i, 0));
+      h.number(b(i, 1));
+    }
+  }
   return h.hex();
 }
 

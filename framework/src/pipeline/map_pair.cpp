@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "fdaqc/core/errors.h"
@@ -29,6 +30,7 @@ PreparedShape prepare_shape(const Specimen& specimen, int n_samples, const Meshe
     }
     shape.landmarks = specimen.landmarks.points;
   }
+  if (use_landmarks) shape.boundary_landmarks = boundary_arc_parameters(specimen, shape.curve);
   const auto start = std::chrono::steady_clock::now();
   try {
     shape.mesh = mesher.mesh(shape.curve.original, shape.landmarks);
@@ -51,6 +53,33 @@ PreparedShape prepare_shape(const Specimen& specimen, int n_samples, const Meshe
   }
   shape.mesh_ms = ms_since(start);
   return shape;
+}
+
+std::vector<double> boundary_arc_parameters(const Specimen& specimen, const SrvfCurve& curve) {
+  std::vector<double> out;
+  const Points2& b = specimen.boundary_landmarks;
+  for (Eigen::Index k = 0; k < b.rows(); ++k)
+    out.push_back(arc_parameter_of_point(
+        curve.outline, b.row(k).transpose(), std::numeric_limits<double>::infinity(),
+        "specimen '" + specimen.id + "': boundary landmark " + std::to_string(k + 1)));
+  return out;
+}
+
+RegistrationResult register_specimens(const CurveRegistrar& registrar, const Specimen& source,
+                                      const SrvfCurve& source_curve,
+                                      const std::vector<double>& source_landmarks,
+                                      const Specimen& target, const SrvfCurve& target_curve,
+                                      const std::vector<double>& target_landmarks) {
+  const std::string who = "registration of '" + source.id + "' onto '" + target.id + "'";
+  if (source_landmarks.size() != target_landmarks.size())
+    throw InputError(who + ": specimen '" + source.id + "' has " +
+                     std::to_string(source_landmarks.size()) + " boundary landmarks but '" +
+                     target.id + "' has " + std::to_string(target_landmarks.size()));
+  if (source_landmarks.empty()) return registrar.register_pair(source_curve, target_curve);
+  BoundaryLandmarks lm;
+  lm.source = source_landmarks;
+  lm.target = target_landmarks;
+  return registrar.register_constrained(source_curve, target_curve, lm, who);
 }
 
 Points2 boundary_targets(const RegistrationResult& registration, const SrvfCurve& target) {
@@ -96,7 +125,9 @@ PairMapping map_pair(const PreparedShape& source, const PreparedShape& target,
                      LbsSystems& systems) {
   PairMapping out;
   auto start = std::chrono::steady_clock::now();
-  out.registration = registrar.register_pair(source.curve, target.curve);
+  out.registration =
+      register_specimens(registrar, *source.specimen, source.curve, source.boundary_landmarks,
+                         *target.specimen, target.curve, target.boundary_landmarks);
   out.timings.registration_ms = ms_since(start);
   if (!std::isfinite(out.registration.distance))
     throw SolverError("registration of '" + source.specimen->id + "' onto '" + target.specimen->id +

@@ -12,6 +12,7 @@
 #include "fdaqc/core/errors.h"
 #include "fdaqc/core/record_io.h"
 #include "fdaqc/core/stopwatch.h"
+#include "fdaqc/curve/resample.h"
 #include "fdaqc/io/dataset.h"
 #include "fdaqc/mesh/openmesh_adapter.h"
 #include "fdaqc/pipeline/figures.h"
@@ -20,6 +21,18 @@
 namespace fdaqc {
 
 namespace {
+
+/// The interior landmarks of a prepared shape followed by its boundary landmarks (their points
+/// on the outline): the landmark pairs the figures number and join.
+Points2 figure_landmarks(const PreparedShape& shape) {
+  const Eigen::Index l = shape.landmarks.rows();
+  Points2 out(l + static_cast<Eigen::Index>(shape.boundary_landmarks.size()), 2);
+  out.topRows(l) = shape.landmarks;
+  for (size_t k = 0; k < shape.boundary_landmarks.size(); ++k)
+    out.row(l + static_cast<Eigen::Index>(k)) =
+        point_at_arc_parameter(shape.curve.outline, shape.boundary_landmarks[k]).transpose();
+  return out;
+}
 
 std::string num(double x) { return config::shortest_double(x); }
 
@@ -152,10 +165,11 @@ void write_map_outputs(const LoadedConfig& loaded, const MapComputation& compute
   write_file_atomic(folder.file("corrector_log.csv"), iterations.str());
 
   if (c.map.figures) {
-    write_correspondence_figure(
-        sa.curve, sb.curve, m.registration, a.id + " → " + b.id + " (" + c.registrar.type + ")",
-        folder.file("figures/correspondence"), c.figures, sa.landmarks, sb.landmarks);
-    write_map_figure(sa.mesh.mesh, m.map, sb.curve.original, sa.landmarks, sb.landmarks,
+    const Points2 la = figure_landmarks(sa), lb = figure_landmarks(sb);
+    write_correspondence_figure(sa.curve, sb.curve, m.registration,
+                                a.id + " → " + b.id + " (" + c.registrar.type + ")",
+                                folder.file("figures/correspondence"), c.figures, la, lb);
+    write_map_figure(sa.mesh.mesh, m.map, sb.curve.original, la, lb,
                      a.id + " → " + b.id + " (FDA-QC map)", folder.file("figures/map"), c.figures);
   }
 

@@ -32,6 +32,8 @@ struct DatasetConfig {
             "use interior landmarks as hard constraints of the QC map when present");
     v.field("loading", loading, "how outlines and landmarks are read");
     v.field("outline", loading.outline, "outline from landmark indices (TPS or landmark CSV)");
+    v.field("boundary_landmarks", loading.boundary_landmarks,
+            "landmarks on the outline: constraints of the boundary registration");
     v.field("label_column", loading.label_column,
             "manifest column used as the group label (PERMANOVA, scores, figures)");
   }

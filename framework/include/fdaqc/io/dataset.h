@@ -62,6 +62,32 @@ struct OutlineFromLandmarks {
   }
 };
 
+/// dataset.boundary_landmarks: which landmarks lie ON the outline. They become constraints of
+/// the boundary registration (the correspondence passes through each pair, docs/registration.md)
+/// and stop being interior landmarks of the QC map.
+struct BoundaryLandmarkOptions {
+  // 0-based indices (or ranges "a-b") into the specimen's landmarks as read (after
+  // dataset.outline.from_landmarks took the outline points out) that lie on the outline.
+  std::vector<std::string> landmarks;
+  // true: the manifest's outline_landmarks (outline point indices, Momocs' $ldk) are boundary
+  // landmarks too, before those of `landmarks`.
+  bool outline_landmarks = false;
+  // Largest distance of a listed landmark from the outline, as a fraction of the perimeter.
+  double tolerance = 0.01;
+  bool empty() const { return landmarks.empty() && !outline_landmarks; }
+  template <class V>
+  void visit(V& v) {
+    v.field("landmarks", landmarks,
+            "0-based indices (or ranges a-b) of the landmarks that lie on the outline: "
+            "registration constraints instead of interior landmarks");
+    v.field("outline_landmarks", outline_landmarks,
+            "use the manifest's outline_landmarks (outline point indices) as boundary landmarks");
+    v.field("tolerance", tolerance,
+            "largest distance of a boundary landmark from the outline (fraction of the perimeter)",
+            config::Range{0, 1});
+  }
+};
+
 /// The indices of OutlineFromLandmarks::from_landmarks with the ranges expanded. Throws
 /// ConfigError naming `key` for an entry that is not an index or a range a-b (a <= b), and for
 /// an index listed twice.
@@ -89,6 +115,7 @@ struct DatasetOptions {
   // Set by the run config (dataset.outline, dataset.label_column, dataset.use_landmarks), not
   // under dataset.loading:
   OutlineFromLandmarks outline;        ///< outline from landmark indices
+  BoundaryLandmarkOptions boundary_landmarks;  ///< landmarks on the outline
   std::string label_column = "label";  ///< the manifest column that is the group label
   bool use_landmarks = true;           ///< false: landmarks are neither read nor checked
 

@@ -3,6 +3,7 @@
 // boundary condition from the correspondence u(t) → LBS with μ = 0 and the hard constraints →
 // overlap correction. Per-shape work (resampling, SRVF, FFT, mesh) is done once in prepare_shape().
 #include <string>
+#include <vector>
 
 #include "fdaqc/core/map_result.h"
 #include "fdaqc/core/specimen.h"
@@ -18,6 +19,9 @@ struct PreparedShape {
   SrvfCurve curve;    ///< resampled outline (input units in curve.original) + SRVF + FFT
   MeshResult mesh;    ///< mesh of curve.original; boundary_loop[i] = vertex of sample i
   Points2 landmarks;  ///< #L by 2 interior landmarks used as constraints (may be 0 rows)
+  /// Normalised arc parameters on curve.outline of the specimen's boundary landmarks
+  /// (registration constraints, docs/registration.md); empty when there are none.
+  std::vector<double> boundary_landmarks;
   double mesh_ms = 0.0;
 };
 
@@ -26,6 +30,21 @@ struct PreparedShape {
 /// the specimen for an invalid outline, a missing landmark, or a landmark outside the shape.
 PreparedShape prepare_shape(const Specimen& specimen, int n_samples, const Mesher& mesher,
                             bool use_landmarks);
+
+/// Normalised arc parameters on `curve.outline` of `specimen.boundary_landmarks` (each projected
+/// to its nearest outline point; the dataset loader checked the distance). `curve` must be the
+/// specimen's outline prepared with prepare_srvf_curve().
+std::vector<double> boundary_arc_parameters(const Specimen& specimen, const SrvfCurve& curve);
+
+/// Registers source onto target with their boundary landmarks (arc parameters as
+/// boundary_arc_parameters()) as constraints, or without constraints when both have none.
+/// Throws InputError naming both specimens for unequal counts, landmarks in a different cyclic
+/// order, or a registrar that does not support them.
+RegistrationResult register_specimens(const CurveRegistrar& registrar, const Specimen& source,
+                                      const SrvfCurve& source_curve,
+                                      const std::vector<double>& source_landmarks,
+                                      const Specimen& target, const SrvfCurve& target_curve,
+                                      const std::vector<double>& target_landmarks);
 
 /// Target boundary points of the correspondence: row i is the target's resampled outline at
 /// parameter u(t_i) (linear between samples, in the target's own units). #N by 2.
