@@ -193,6 +193,7 @@ py::dict register_pair(const Specimen& a, const Specimen& b, const ConfigRequest
   double ms = 0.0;
   std::string registrar;
   int n = 0;
+  std::size_t boundary = 0;  // boundary landmark pairs (registration constraints)
   {
     py::gil_scoped_release release;
     const LoadedConfig loaded = load(config);
@@ -202,8 +203,9 @@ py::dict register_pair(const Specimen& a, const Specimen& b, const ConfigRequest
     ca = prepare_srvf_curve(a.outline, n);
     cb = prepare_srvf_curve(b.outline, n);
     const auto start = std::chrono::steady_clock::now();
-    res = register_specimens(*pipeline.registrar, a, ca, boundary_arc_parameters(a, ca), b, cb,
-                             boundary_arc_parameters(b, cb));
+    const std::vector<double> la = boundary_arc_parameters(a, ca);
+    boundary = la.size();
+    res = register_specimens(*pipeline.registrar, a, ca, la, b, cb, boundary_arc_parameters(b, cb));
     ms = ms_since(start);
   }
   d["registrar"] = registrar;
@@ -211,6 +213,7 @@ py::dict register_pair(const Specimen& a, const Specimen& b, const ConfigRequest
   d["target"] = b.id;
   d["n_samples"] = n;
   d["shift"] = res.shift;
+  d["boundary_landmarks"] = boundary;
   d["shift_samples"] = res.shift_samples;
   d["rotation_deg"] = res.rotation * 180.0 / M_PI;
   d["inner_product"] = res.inner_product;

@@ -125,9 +125,12 @@ PairMapping map_pair(const PreparedShape& source, const PreparedShape& target,
                      LbsSystems& systems) {
   PairMapping out;
   auto start = std::chrono::steady_clock::now();
+  // Without boundary landmarks the specimens are not looked at (only named in errors).
   out.registration =
-      register_specimens(registrar, *source.specimen, source.curve, source.boundary_landmarks,
-                         *target.specimen, target.curve, target.boundary_landmarks);
+      source.boundary_landmarks.empty() && target.boundary_landmarks.empty()
+          ? registrar.register_pair(source.curve, target.curve)
+          : register_specimens(registrar, *source.specimen, source.curve, source.boundary_landmarks,
+                               *target.specimen, target.curve, target.boundary_landmarks);
   out.timings.registration_ms = ms_since(start);
   if (!std::isfinite(out.registration.distance))
     throw SolverError("registration of '" + source.specimen->id + "' onto '" + target.specimen->id +
