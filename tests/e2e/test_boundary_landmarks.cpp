@@ -80,9 +80,6 @@ void check_through_landmarks(const Correspondence& c, const fdaqc::Specimen& a,
     const double tb = arc_of_vertex(b_outline, b_idx[k]);
     INFO("landmark " << k << ": source sample " << i << ", u " << c.u[i] << ", target " << tb);
     CHECK(cyclic(c.u[static_cast<size_t>(i)], tb) < 1e-9);
-    // The boundary condition takes the original outline at u: the landmark vertex itself.
-    const Eigen::Vector2d v = b_outline.points.row(b_idx[k]).transpose();
-    CHECK((c.target[static_cast<size_t>(i)] - v).norm() < 1e-9 * (1.0 + v.norm()));
   }
   (void)b;
 }

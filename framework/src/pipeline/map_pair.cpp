@@ -1,6 +1,5 @@
 #include "fdaqc/pipeline/map_pair.h"
 
-#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -85,28 +84,16 @@ RegistrationResult register_specimens(const CurveRegistrar& registrar, const Spe
 
 Points2 boundary_targets(const RegistrationResult& registration, const SrvfCurve& target) {
   const Eigen::VectorXd u = registration.correspondence_at_samples();
-  // Target sample j lies at normalised arc parameter j/N of the target's outline (the polygon
-  // it was sampled from), so u(t) is an arc parameter of that outline: the boundary condition
-  // takes the point of the outline itself there, not of the N-gon's chord between samples
-  // (docs/registration.md). For a shape made from its samples the outline is the N-gon.
-  const Points2& p = target.outline.size() >= 3 ? target.outline.points : target.original.points;
-  const Eigen::Index m = p.rows();
-  std::vector<double> cum(static_cast<size_t>(m) + 1, 0.0);
-  for (Eigen::Index k = 0; k < m; ++k)
-    cum[static_cast<size_t>(k) + 1] =
-        cum[static_cast<size_t>(k)] + (p.row((k + 1) % m) - p.row(k)).norm();
-  const double total = cum.back();
+  const Points2& p = target.original.points;
+  const Eigen::Index n = p.rows();
   Points2 out(u.size(), 2);
   for (Eigen::Index i = 0; i < u.size(); ++i) {
-    const double s = (u(i) - std::floor(u(i))) * total;
-    // Segment k with cum[k] <= s < cum[k+1] (zero-length segments are skipped by the search).
-    const auto it = std::upper_bound(cum.begin(), cum.end(), s);
-    const Eigen::Index k =
-        std::clamp<Eigen::Index>(static_cast<Eigen::Index>(it - cum.begin()) - 1, 0, m - 1);
-    const double len = cum[static_cast<size_t>(k) + 1] - cum[static_cast<size_t>(k)];
-    const double w =
-        len > 0.0 ? std::clamp((s - cum[static_cast<size_t>(k)]) / len, 0.0, 1.0) : 0.0;
-    out.row(i) = (1.0 - w) * p.row(k) + w * p.row((k + 1) % m);
+    // The SRVF model puts target sample j at parameter j/N and is linear in between.
+    const double x = u(i) * static_cast<double>(n);
+    const double fl = std::floor(x);
+    const double w = x - fl;
+    const Eigen::Index j = static_cast<Eigen::Index>(fl) % n;
+    out.row(i) = (1.0 - w) * p.row(j) + w * p.row((j + 1) % n);
   }
   return out;
 }

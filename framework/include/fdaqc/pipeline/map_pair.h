@@ -46,10 +46,8 @@ RegistrationResult register_specimens(const CurveRegistrar& registrar, const Spe
                                       const Specimen& target, const SrvfCurve& target_curve,
                                       const std::vector<double>& target_landmarks);
 
-/// Target boundary points of the correspondence: row i is the point of the target's outline
-/// (SrvfCurve::outline, the polygon its samples were taken from, in the target's own units) at
-/// normalised arc parameter u(t_i), so every point lies on the original outline, also between
-/// samples. #N by 2.
+/// Target boundary points of the correspondence: row i is the target's resampled outline at
+/// parameter u(t_i) (linear between samples, in the target's own units). #N by 2.
 Points2 boundary_targets(const RegistrationResult& registration, const SrvfCurve& target);
 
 /// Dirichlet data of the map source → target: every boundary vertex of the source mesh to
