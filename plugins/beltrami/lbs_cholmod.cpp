@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <sstream>
+#include <string>
 #include <vector>
 
 #include "fdaqc/config/yaml_fields.h"
@@ -25,6 +26,13 @@ bool all_zero(const BeltramiField& mu) {
 /// apart because every map of a pairwise run starts with a μ = 0 solve on the same source
 /// (docs/method.md §5 "reuse in pairwise runs"): after an overlap correction the next target then
 /// needs no refactorisation.
+///
+/// The reduced matrix is assembled already in CHOLMOD's fill-reducing order and factored with the
+/// natural ordering, so cholmod_factorize uses it as it is: with a permutation in the factor it
+/// would form triu(P K P') by two transposes (one for a lower-stored matrix) at every
+/// refactorisation. Both triangles are stored, so the simplicial factorisation (which reads the
+/// upper triangle) gets stype > 0 and the supernodal one (which reads the lower) stype < 0; the
+/// factor, its entries and the solutions are those of the permuted factorisation.
 class CholmodSystem final : public BeltramiSystem {
  public:
   CholmodSystem(const TriMesh& mesh, const std::vector<int>& constrained,
@@ -45,10 +53,35 @@ class CholmodSystem final : public BeltramiSystem {
                                                                   : CHOLMOD_AMD;
       common_.postorder = 1;
     }
+    supernodal_ = supernodal;
     view_matrix();
+    // The fill-reducing ordering (with its postorder), then the matrix assembled in that order
+    // and analysed again with the natural ordering: the same elimination tree and factor pattern.
     factor_ = cholmod_analyze(&matrix_, &common_);
+    if (factor_ && common_.status >= CHOLMOD_OK && factor_->ordering != CHOLMOD_NATURAL) {
+      const int* perm = static_cast<const int*>(factor_->Perm);
+      const std::vector<int> order(perm, perm + factor_->n);
+      cholmod_free_factor(&factor_, &common_);
+      assembly_ = LbsAssembly(mesh, constrained, order);
+      view_matrix();
+      common_.nmethods = 1;
+      common_.method[0].ordering = CHOLMOD_NATURAL;
+      common_.postorder = 0;  // the order is postordered already
+      factor_ = cholmod_analyze(&matrix_, &common_);
+      if (factor_ && factor_->Perm) {
+        const int* p = static_cast<const int*>(factor_->Perm);
+        for (size_t k = 0; k < factor_->n; ++k)
+          if (p[k] != static_cast<int>(k)) {
+            cholmod_free_factor(&factor_, &common_);
+            cholmod_finish(&common_);
+            throw SolverError("lbs_cholmod: the natural ordering of the permuted matrix is not " +
+                              std::string("the identity (CHOLMOD postordered it)"));
+          }
+      }
+    }
     if (factor_) zero_factor_ = cholmod_copy_factor(factor_, &common_);
-    if (!factor_ || !zero_factor_ || common_.status < CHOLMOD_OK) {
+    if (!factor_ || !zero_factor_ || common_.status < CHOLMOD_OK ||
+        factor_->ordering != CHOLMOD_NATURAL) {
       const int status = common_.status;
       if (factor_) cholmod_free_factor(&factor_, &common_);
       if (zero_factor_) cholmod_free_factor(&zero_factor_, &common_);
@@ -137,7 +170,8 @@ class CholmodSystem final : public BeltramiSystem {
     matrix_.p = k.outerIndexPtr();
     matrix_.i = k.innerIndexPtr();
     matrix_.x = k.valuePtr();
-    matrix_.stype = 1;  // symmetric, upper triangle used (both are stored)
+    // Both triangles are stored; the one the factorisation reads (see the class comment).
+    matrix_.stype = supernodal_ ? -1 : 1;
     matrix_.itype = CHOLMOD_INT;
     matrix_.xtype = CHOLMOD_REAL;
     matrix_.dtype = CHOLMOD_DOUBLE;
@@ -167,6 +201,7 @@ class CholmodSystem final : public BeltramiSystem {
   }
 
   LbsAssembly assembly_;
+  bool supernodal_ = false;
   cholmod_common common_{};
   cholmod_sparse matrix_{};
   cholmod_factor* factor_ = nullptr;       ///< numeric factor of last_mu_ (when factored_)

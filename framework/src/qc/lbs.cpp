@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <string>
+#include <utility>
 
 #include "fdaqc/core/errors.h"
 
@@ -101,7 +103,8 @@ Eigen::SparseMatrix<double> cotangent_laplacian(const TriMesh& mesh) {
   return L;
 }
 
-LbsAssembly::LbsAssembly(const TriMesh& mesh, const std::vector<int>& constrained)
+LbsAssembly::LbsAssembly(const TriMesh& mesh, const std::vector<int>& constrained,
+                         const std::vector<int>& free_order)
     : n_vertices_(mesh.n_vertices()), faces_(mesh.faces), constrained_(constrained) {
   check_constrained_vertices(constrained, mesh.n_vertices(), "LbsAssembly");
   for (Eigen::Index t = 0; t < mesh.n_faces(); ++t)
@@ -119,6 +122,23 @@ LbsAssembly::LbsAssembly(const TriMesh& mesh, const std::vector<int>& constraine
       slot[v] = static_cast<int>(free_.size());
       free_.push_back(v);
     }
+  const std::vector<int> increasing = slot;  // free index in increasing vertex order
+  if (!free_order.empty()) {
+    const std::string what = "LbsAssembly: free_order must be a permutation of the " +
+                             std::to_string(free_.size()) + " free vertices";
+    if (free_order.size() != free_.size()) throw InputError(what);
+    std::vector<int> ordered(free_.size());
+    std::vector<bool> seen(free_.size(), false);
+    for (size_t k = 0; k < free_order.size(); ++k) {
+      const int old = free_order[k];
+      if (old < 0 || old >= static_cast<int>(free_.size()) || seen[static_cast<size_t>(old)])
+        throw InputError(what);
+      seen[static_cast<size_t>(old)] = true;
+      ordered[k] = free_[static_cast<size_t>(old)];
+      slot[ordered[k]] = static_cast<int>(k);
+    }
+    free_ = std::move(ordered);
+  }
   const Eigen::Index ni = n_free(), nc = n_constrained();
 
   std::vector<Eigen::Triplet<double>> tii, tic;
@@ -150,6 +170,11 @@ LbsAssembly::LbsAssembly(const TriMesh& mesh, const std::vector<int>& constraine
     return static_cast<int>(it - m.innerIndexPtr());
   };
   dest_.resize(faces_.rows(), 9);
+  // The element matrix is symmetric only to rounding (k_ab and k_ba are summed in different
+  // orders). A direct solver reads one triangle; with free_order, every K_II entry (both
+  // triangles) takes the element entries of the triangle i ≤ j of the increasing numbering, so
+  // the triangle a solver reads holds exactly the values the unpermuted upper triangle holds.
+  if (!free_order.empty()) take_.resize(static_cast<size_t>(faces_.rows()) * 9);
   for (Eigen::Index t = 0; t < faces_.rows(); ++t)
     for (int a = 0; a < 3; ++a) {
       const int ra = slot[faces_(t, a)];
@@ -158,6 +183,11 @@ LbsAssembly::LbsAssembly(const TriMesh& mesh, const std::vector<int>& constraine
         int d = -1;
         if (ra >= 0) d = cb >= 0 ? find(kii_, ra, cb) : -(find(kic_, ra, -(cb + 2)) + 2);
         dest_(t, a * 3 + b) = d;
+        if (!take_.empty()) {
+          const bool upper = cb < 0 || increasing[faces_(t, a)] <= increasing[faces_(t, b)];
+          take_[static_cast<size_t>(t) * 9 + a * 3 + b] =
+              static_cast<unsigned char>(upper ? a * 3 + b : b * 3 + a);
+        }
       }
     }
   refill_zero();
@@ -172,10 +202,11 @@ void LbsAssembly::fill(TensorOf tensor) {
   for (Eigen::Index t = 0; t < faces_.rows(); ++t) {
     double k[9];
     element_stiffness(gradients_, t, areas_[t], tensor(t), k);
+    const unsigned char* take = take_.empty() ? nullptr : &take_[static_cast<size_t>(t) * 9];
     for (int e = 0; e < 9; ++e) {
       const int d = dest_(t, e);
       if (d >= 0)
-        vii[d] += k[e];
+        vii[d] += k[take ? take[e] : e];
       else if (d <= -2)
         vic[-(d + 2)] += k[e];
     }

@@ -1,7 +1,9 @@
 // Beltrami coefficient and LBS assembly (docs/method.md §5): properties with known answers.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <functional>
+#include <numeric>
 
 #include <Eigen/SparseCholesky>
 
@@ -172,6 +174,47 @@ TEST_CASE("LBS driven by a smooth mu reproduces it, error shrinking under refine
   }
   CHECK(previous_mu_error < 0.02);
   CHECK(previous_map_error < 1e-3);
+}
+
+TEST_CASE("LbsAssembly in a given free-vertex order holds the unpermuted upper triangle", "[qc]") {
+  const TriMesh m = disk_mesh(6);
+  const BeltramiField mu = BeltramiField::Constant(m.n_faces(), Complex(0.3, -0.2));
+  LbsAssembly plain(m, m.boundary_loop);
+  const auto n = static_cast<int>(plain.n_free());
+  // A scrambling permutation: k -> (c k + 3) mod n with c coprime to n.
+  int c = 7;
+  while (std::gcd(c, n) != 1) ++c;
+  std::vector<int> order(static_cast<size_t>(n));
+  for (int k = 0; k < n; ++k) order[static_cast<size_t>(k)] = (c * k + 3) % n;
+  LbsAssembly permuted(m, m.boundary_loop, order);
+  plain.refill(mu);
+  permuted.refill(mu);
+  const Eigen::MatrixXd a = Eigen::MatrixXd(plain.reduced_matrix());
+  const Eigen::MatrixXd b = Eigen::MatrixXd(permuted.reduced_matrix());
+  bool rounding_asymmetric = false;
+  for (int k = 0; k < n; ++k) {
+    CHECK(permuted.free_vertices()[static_cast<size_t>(k)] ==
+          plain.free_vertices()[static_cast<size_t>(order[static_cast<size_t>(k)])]);
+    for (int l = 0; l < n; ++l) {
+      const int i = std::min(order[static_cast<size_t>(k)], order[static_cast<size_t>(l)]);
+      const int j = std::max(order[static_cast<size_t>(k)], order[static_cast<size_t>(l)]);
+      CHECK(b(k, l) == a(i, j));  // exactly, in both triangles
+      rounding_asymmetric = rounding_asymmetric || a(i, j) != a(j, i);
+    }
+  }
+  INFO("the unpermuted matrix is symmetric to rounding only: " << rounding_asymmetric);
+  // The coupling block and the right-hand side follow the rows.
+  const Points2 g = Points2::Random(plain.n_constrained(), 2);
+  Eigen::Matrix<double, Eigen::Dynamic, 2> ra(n, 2), rb(n, 2);
+  plain.right_hand_side(g, ra);
+  permuted.right_hand_side(g, rb);
+  for (int k = 0; k < n; ++k) CHECK(rb.row(k) == ra.row(order[static_cast<size_t>(k)]));
+
+  std::vector<int> bad = order;
+  bad[0] = bad[1];
+  CHECK_THROWS_WITH(LbsAssembly(m, m.boundary_loop, bad), Catch::Contains("permutation"));
+  bad.pop_back();
+  CHECK_THROWS_WITH(LbsAssembly(m, m.boundary_loop, bad), Catch::Contains("permutation"));
 }
 
 TEST_CASE("LbsAssembly refills values in place and rejects bad input", "[qc]") {

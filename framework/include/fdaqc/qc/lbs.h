@@ -41,12 +41,21 @@ void check_constrained_vertices(const std::vector<int>& constrained, Eigen::Inde
 
 /// Reduced LBS system for one mesh and one constrained set: the sparsity pattern (of K_II and
 /// K_IC) is built once in the constructor; refill() rewrites the values in place for a new μ
-/// (no allocation). Free vertices are numbered in increasing vertex order.
+/// (no allocation). Free vertices are numbered in increasing vertex order, or in a given order
+/// (a direct solver's fill-reducing ordering, so that K_II is stored already permuted).
 class LbsAssembly {
  public:
   /// `constrained`: #C distinct vertex indices (boundary first, then landmarks, by convention).
-  /// Throws InputError for bad indices or a zero-area face. The mesh is not referenced later.
-  LbsAssembly(const TriMesh& mesh, const std::vector<int>& constrained);
+  /// `free_order`: empty (free vertices in increasing vertex order) or a permutation p of
+  /// 0..#I-1: row/column k of K_II (and row k of K_IC, rhs and the solution) is then free vertex
+  /// p[k] of the increasing order. Each entry is accumulated over the faces in face order, and
+  /// with a `free_order` both triangles hold the values of the upper triangle (i ≤ j) of the
+  /// increasing numbering, so a solver reading either triangle sees exactly the numbers it
+  /// would read in the upper triangle without the permutation. Throws InputError for bad indices, a
+  /// zero-area face or a `free_order` that is not such a permutation. The mesh is not referenced
+  /// later.
+  LbsAssembly(const TriMesh& mesh, const std::vector<int>& constrained,
+              const std::vector<int>& free_order = {});
 
   /// Rewrites the values of K_II and K_IC for μ (#F). Throws InputError (check_beltrami_field).
   void refill(const BeltramiField& mu);
@@ -92,6 +101,9 @@ class LbsAssembly {
   /// #F by 9: destination of K_ab (a*3+b): ≥ 0 index into kii_ values, ≤ -2 index -(d+2)
   /// into kic_ values, -1 none (constrained row).
   Eigen::Matrix<int, Eigen::Dynamic, 9> dest_;
+  /// With a free_order: #F·9 element entries (a*3+b or b*3+a) each K_II destination takes, so
+  /// that both triangles hold the unpermuted upper triangle's values; empty otherwise.
+  std::vector<unsigned char> take_;
   Eigen::SparseMatrix<double> kii_;
   Eigen::SparseMatrix<double> kic_;
 };
