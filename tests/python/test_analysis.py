@@ -44,14 +44,16 @@ def test_analysis_matrices(small):
     # matrices/d_qc.csv is the symmetrised (D + D^T) / 2 of the directed matrix.
     np.testing.assert_allclose(an.matrices["d_qc"].values, (d_qc.values + d_qc.values.T) / 2,
                                rtol=0, atol=1e-15)
-    # An entry of the directed D_FDA and D_QC is the registration distance and the map's d_QC
-    # of that ordered pair (row = source).
+    # An entry i -> j (i < j, manifest order) of the directed D_FDA and D_QC is the registration
+    # distance and the map's d_QC of that ordered pair (row = source); j -> i is mapped with
+    # the inverse of that registration (registration.once_per_pair), so D_FDA is symmetric.
     leaves = fdaqc.load_dataset(config["dataset"]["manifest"], config=config)
     assert [s.id for s in leaves] == IDS
     assert d_fda["Acer_Palmatum_27", "Betula_Pendula_339"] == \
         fdaqc.register(leaves[0], leaves[2], config=config).distance
-    assert d_qc["Betula_Pendula_415", "Acer_Palmatum_118"] == \
-        fdaqc.map(leaves[3], leaves[1], config=config).d_qc
+    assert d_qc["Acer_Palmatum_118", "Betula_Pendula_415"] == \
+        fdaqc.map(leaves[1], leaves[3], config=config).d_qc
+    np.testing.assert_array_equal(d_fda.values, d_fda.values.T)
     pairs = an.pairs
     assert len(pairs) == 12 and {"source", "target", "d_fda", "d_qc"} <= set(pairs[0])
     assert len(an.beta_sweep) == 11
