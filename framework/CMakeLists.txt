@@ -39,7 +39,7 @@ fdaqc_add_module(interfaces INTERFACE
 
 fdaqc_add_module(qc
   SOURCES beltrami.cpp beltrami_updates.cpp lbs.cpp lbs_systems.cpp overlap_correction.cpp
-          untangle.cpp
+          untangle.cpp feasibility.cpp
   PUBLIC core interfaces mesh Eigen3::Eigen)
 
 fdaqc_add_module(analysis

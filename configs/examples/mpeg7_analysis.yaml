@@ -7,7 +7,8 @@ dataset:
 registrar: {type: shift_sparse_dp}
 mesher: {type: distmesh}
 beltrami_solver: {type: lbs_cholmod}
-overlap_corrector: {type: truncate_smooth}
+# overlap_corrector: the default, laplacian_smooth (docs/qc.md "The default corrector");
+# `--set preset=paper` runs the paper's truncate_smooth loop on the uniform mesh.
 clusterer: {type: gen_communities}
 analysis:
   permutations: 999

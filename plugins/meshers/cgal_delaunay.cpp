@@ -194,6 +194,10 @@ MeshResult CgalDelaunay::mesh(const ClosedCurve& boundary, const Points2& interi
   }
   if (static_cast<int>(cdt.number_of_vertices()) != nb + nl)
     throw InputError("cgal_delaunay: the outline or landmarks overlap");
+  // Narrow parts: free seeds along their middle (Steiner points like the refinement's).
+  const Points2 seeds =
+      meshing::narrow_part_seeds(boundary.points, interior, h, options_.narrow_width);
+  for (Eigen::Index k = 0; k < seeds.rows(); ++k) cdt.insert(K::Point_2(seeds(k, 0), seeds(k, 1)));
 
   // Shape bound B = sin²(θ_min) on the squared minimum sine (CGAL's Delaunay_mesh_criteria_2;
   // its default 0.125 is θ_min ≈ 20.7°).

@@ -25,8 +25,16 @@ class CgalDelaunay final : public Mesher {
     // free vertex on its longest interior edge: the image of such a face is set by the
     // Dirichlet data alone, so a fold there cannot be corrected (docs/qc.md "Meshing").
     bool split_pinned_faces = true;
+    // Parts narrower than narrow_width × the target edge length get a row of free vertices
+    // along their middle before refinement (meshing::narrow_part_seeds, docs/qc.md "Meshing:
+    // narrow parts"); 0 = off (the uniform criteria alone).
+    double narrow_width = 1.5;
     template <class V>
     void visit(V& v) {
+      v.field("narrow_width", narrow_width,
+              "parts narrower than this x the target edge get free vertices along their middle "
+              "(0 = off)",
+              config::Range{0.0, 100.0});
       v.field("target_edge_length", target_edge_length,
               "target edge length (0 = mean boundary edge)", config::Range{0.0, 1e300});
       v.field("target_vertices", target_vertices, "target vertex count (0 = off)",

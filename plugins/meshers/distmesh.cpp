@@ -59,6 +59,11 @@ MeshResult DistMesh::mesh(const ClosedCurve& boundary, const Points2& interior) 
   if (options_.target_vertices > 0)
     h0 = std::sqrt(2.0 * signed_area(boundary) / (std::sqrt(3.0) * options_.target_vertices));
   const double margin = options_.boundary_margin * h0;
+  // Narrow parts: seeds along their middle, placed once and not moved by the force iteration
+  // (free vertices of the map all the same).
+  const Points2 seeds = meshing::narrow_part_seeds(outline, interior, h0, options_.narrow_width);
+  const auto ns = static_cast<int>(seeds.rows());
+  const int first_moving = nfix + ns;
 
   // Equilateral initial grid over the bounding box, kept strictly inside (≥ 0.5·h0 from the
   // outline and the landmarks), then rejection by density r0 = 1/h(p)² (uniform h here, so the
@@ -75,16 +80,19 @@ MeshResult DistMesh::mesh(const ClosedCurve& boundary, const Points2& interior) 
       if (polygon_signed_distance(outline, q) > -0.5 * h0) continue;
       bool near_landmark = false;
       for (int k = 0; k < nl; ++k) near_landmark |= (Vec2(interior.row(k)) - q).norm() < 0.5 * h0;
+      for (int k = 0; k < ns; ++k) near_landmark |= (Vec2(seeds.row(k)) - q).norm() < 0.5 * h0;
       if (near_landmark) continue;
       const double r0 = 1.0;  // 1/h(q)² relative to its maximum, uniform density
       if (uniform() < r0) grid.push_back(q);
     }
 
-  const int n = nfix + static_cast<int>(grid.size());
+  const int n = first_moving + static_cast<int>(grid.size());
   Points2 p(n, 2);
   p.topRows(nb) = outline;
   if (nl > 0) p.middleRows(nb, nl) = interior;
-  for (size_t k = 0; k < grid.size(); ++k) p.row(nfix + static_cast<Eigen::Index>(k)) = grid[k];
+  if (ns > 0) p.middleRows(nfix, ns) = seeds;
+  for (size_t k = 0; k < grid.size(); ++k)
+    p.row(first_moving + static_cast<Eigen::Index>(k)) = grid[k];
 
   Points2 p_tri = p;  // positions at the last triangulation
   Eigen::Matrix<int, Eigen::Dynamic, 3> faces;
@@ -93,7 +101,8 @@ MeshResult DistMesh::mesh(const ClosedCurve& boundary, const Points2& interior) 
   // Distance bookkeeping: a free point is re-projected only when it may have come within
   // `margin` of the outline (|d| at the last evaluation minus the distance moved since).
   Eigen::VectorXd slack(n);
-  for (int i = nfix; i < n; ++i) slack[i] = -polygon_signed_distance(outline, p.row(i)) - margin;
+  for (int i = first_moving; i < n; ++i)
+    slack[i] = -polygon_signed_distance(outline, p.row(i)) - margin;
   std::vector<double> lengths;
 
   int it = 0;
@@ -126,7 +135,7 @@ MeshResult DistMesh::mesh(const ClosedCurve& boundary, const Points2& interior) 
       force.row(bars[b].second) -= v;
     }
     double max_move = 0.0;
-    for (int i = nfix; i < n; ++i) {
+    for (int i = first_moving; i < n; ++i) {
       const Vec2 old = p.row(i);
       Vec2 q = old + options_.dt * Vec2(force.row(i));
       const double step = (q - old).norm();

@@ -41,10 +41,17 @@ class DistMesh final : public Mesher {
     // free vertex on its longest interior edge: the image of such a face is set by the
     // Dirichlet data alone, so a fold there cannot be corrected (docs/qc.md "Meshing").
     bool split_pinned_faces = true;
+    // Parts of the shape narrower than narrow_width·h0 get a row of free vertices along their
+    // middle, so that they are at least two triangles across (meshing::narrow_part_seeds,
+    // docs/qc.md "Meshing: narrow parts"); 0 = the uniform mesh (the paper).
+    double narrow_width = 1.5;
     template <class V>
     void visit(V& v) {
       v.field("target_edge_length", target_edge_length,
               "target edge length h0 (0 = mean boundary edge)", config::Range{0.0, 1e300});
+      v.field("narrow_width", narrow_width,
+              "parts narrower than this x h0 get free vertices along their middle (0 = uniform)",
+              config::Range{0.0, 100.0});
       v.field("target_vertices", target_vertices, "target vertex count (0 = off)",
               config::Range{0, 1e8});
       v.field("fscale", fscale, "bar rest-length inflation", config::Range{1.0, 2.0});

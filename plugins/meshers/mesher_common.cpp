@@ -33,6 +33,53 @@ void validate_input(const ClosedCurve& boundary, const Points2& interior) {
   }
 }
 
+Points2 narrow_part_seeds(const Points2& outline, const Points2& landmarks, double h,
+                          double narrow_width) {
+  const Eigen::Index n = outline.rows();
+  if (!(narrow_width > 0.0) || n < 4 || !(h > 0.0)) return Points2(0, 2);
+  std::vector<double> arc(static_cast<size_t>(n) + 1, 0.0);  // arc length at each sample
+  for (Eigen::Index i = 0; i < n; ++i)
+    arc[static_cast<size_t>(i) + 1] =
+        arc[static_cast<size_t>(i)] + (outline.row((i + 1) % n) - outline.row(i)).norm();
+  const double perimeter = arc.back();
+  const double limit = narrow_width * h;
+  struct Candidate {
+    double chord;
+    Vec2 midpoint;
+  };
+  std::vector<Candidate> candidates;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    double best = limit;
+    Eigen::Index opposite = -1;
+    for (Eigen::Index j = 0; j < n; ++j) {
+      if (j == i) continue;
+      const double chord = (outline.row(j) - outline.row(i)).norm();
+      if (!(chord < best)) continue;
+      const double along = std::abs(arc[static_cast<size_t>(j)] - arc[static_cast<size_t>(i)]);
+      if (std::min(along, perimeter - along) < 2.0 * chord) continue;  // a neighbour on the curve
+      best = chord;
+      opposite = j;
+    }
+    if (opposite < 0) continue;
+    const Vec2 m = 0.5 * (Vec2(outline.row(i)) + Vec2(outline.row(opposite)));
+    if (-polygon_signed_distance(outline, m) >= 0.3 * best) candidates.push_back({best, m});
+  }
+  std::stable_sort(candidates.begin(), candidates.end(),
+                   [](const Candidate& a, const Candidate& b) { return a.chord < b.chord; });
+  std::vector<Vec2> kept;
+  const double spacing = 0.5 * h;
+  for (const Candidate& c : candidates) {
+    bool close = false;
+    for (const Vec2& q : kept) close = close || (q - c.midpoint).norm() < spacing;
+    for (Eigen::Index k = 0; k < landmarks.rows() && !close; ++k)
+      close = (Vec2(landmarks.row(k)) - c.midpoint).norm() < spacing;
+    if (!close) kept.push_back(c.midpoint);
+  }
+  Points2 seeds(static_cast<Eigen::Index>(kept.size()), 2);
+  for (size_t k = 0; k < kept.size(); ++k) seeds.row(static_cast<Eigen::Index>(k)) = kept[k];
+  return seeds;
+}
+
 double mean_edge_length(const Points2& polygon) {
   double sum = 0.0;
   const Eigen::Index n = polygon.rows();

@@ -34,6 +34,22 @@ Eigen::Matrix<int, Eigen::Dynamic, 3> constrained_delaunay(const Points2& points
 int split_pinned_faces(Points2& vertices, Eigen::Matrix<int, Eigen::Dynamic, 3>& faces,
                        int n_fixed);
 
+/// Seed points for the narrow parts of an outline (docs/qc.md "Meshing: narrow parts"): where
+/// the outline's two sides come closer than `narrow_width`·h (h = the target edge length), one
+/// point at the middle of the chord between them, so that a lobe or neck too narrow for a free
+/// grid point gets a row of free vertices along its middle and every cross-section at least two
+/// triangles. Why: without them such a part is one triangle across, its vertices all on the
+/// outline, and a vertex there neighbours both sides only; when the boundary correspondence
+/// folds the part, no position of that vertex is valid (qc/feasibility.h) and no corrector can
+/// unfold the map. For each sample i the opposite side is the nearest sample j whose arc
+/// distance along the outline is at least twice the chord |s_i − s_j| (so not a neighbour along
+/// the curve); the chord's midpoint is kept if it lies inside at depth ≥ 0.3·chord (the chord
+/// crosses the part). Narrowest first, a midpoint closer than 0.5·h to a kept one or to a
+/// landmark is dropped. narrow_width ≤ 0: none (the uniform mesh). Cost O(#B²). Needs a valid
+/// CCW outline (validate_input) and h > 0.
+Points2 narrow_part_seeds(const Points2& outline, const Points2& landmarks, double h,
+                          double narrow_width);
+
 /// Builds the MeshResult from vertices ordered [outline (n_boundary); landmarks (n_landmarks);
 /// others] and faces: drops vertices used by no face (never fixed ones: SolverError), checks
 /// that the boundary loop is the outline in order and every face is CCW and non-degenerate

@@ -23,6 +23,9 @@ struct TruncationOptions {
   int stall_iterations = 0;
   // Local untangling sweeps if overlaps remain (untangle_flipped_faces; 0 = off, the paper).
   int untangle_rounds = 0;
+  // Early infeasibility test (qc/feasibility.h): report a folded map whose constraints admit no
+  // bijective map as `infeasible` at once instead of iterating to the cap (false = the paper).
+  bool infeasibility_test = true;
 
   template <class V>
   void visit(V& v) {
@@ -34,6 +37,9 @@ struct TruncationOptions {
             config::Range{0, 100000});
     v.field("untangle_rounds", untangle_rounds,
             "local untangling sweeps if overlaps remain (0 = off)", config::Range{0, 100000});
+    v.field("infeasibility_test", infeasibility_test,
+            "report a map with no bijective solution for its mesh as infeasible at once "
+            "(false = the paper)");
   }
 
   /// The settings of the shared loop (correct_overlaps) for the corrector `name`.
@@ -43,6 +49,7 @@ struct TruncationOptions {
     l.soft_fallback = soft_fallback;
     l.stall_iterations = stall_iterations;
     l.untangle_rounds = untangle_rounds;
+    l.infeasibility_test = infeasibility_test;
     l.name = name;
     return l;
   }

@@ -2,7 +2,9 @@
 // folds (paper §3.1 overlap correction, docs/qc.md "Overlap correction"). The values were
 // recorded with the correction loop as it stood before the correctors became strategies
 // (docs/extending.md); any change of a corrector's μ-update, of the shared loop or of its
-// stopping rules changes a branch, an iteration count, a flipped count or d_QC here.
+// stopping rules changes a branch, an iteration count, a flipped count or d_QC here. They run on
+// the uniform mesh and without the early infeasibility test (both added later, both off in the
+// paper's algorithm); test_feasibility.cpp covers the test itself.
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <map>
@@ -45,7 +47,9 @@ fdaqc::PreparedShape prepared(const Case& c, const std::string& id) {
       c.bee_wing ? "data/bee_wings/manifest.csv" : "data/kew_leaves/manifest.csv";
   const auto spec =
       fdaqc::io::load_specimen(fdaqc::test::source_path(manifest).string() + "#" + id, loading);
-  const auto mesher = fdaqc::builtin_registries().meshers.create("distmesh");
+  // The uniform mesh these values were recorded on (no narrow-part seeds).
+  const auto mesher =
+      fdaqc::builtin_registries().meshers.create("distmesh", YAML::Load("{narrow_width: 0}"));
   return fdaqc::prepare_shape(spec, 200, *mesher, c.bee_wing);
 }
 
@@ -69,7 +73,11 @@ void check_case(const Case& c, const std::vector<Expected>& expected) {
   auto systems = fdaqc::make_lbs_systems(a, *solver);
   for (const Expected& e : expected) {
     DYNAMIC_SECTION(c.source << " -> " << c.target << " with " << e.corrector) {
-      const auto corrector = regs.overlap_correctors.create(e.corrector);
+      // The loop as recorded: no early infeasibility test (the paper's; `none` has no options).
+      const auto corrector = std::string(e.corrector) == "none"
+                                 ? regs.overlap_correctors.create(e.corrector)
+                                 : regs.overlap_correctors.create(
+                                       e.corrector, YAML::Load("{infeasibility_test: false}"));
       const auto m = fdaqc::map_pair(a, b, *registrar, *corrector, systems);
       INFO(m.map.message);
       CHECK(m.map.log[0].flipped_faces > 0);  // the harmonic map folds

@@ -47,7 +47,10 @@ TEST_CASE("the small MPEG-7 analysis gives the stored matrices and pair table",
                  .string()
           << "," << cls << "\n";
     std::ofstream c(tmp.path() / "run.yaml");
-    c << "task: analyze\ndataset: {manifest: " << (tmp.path() / "manifest.csv").string()
+    // The paper's algorithm (the stored outputs predate the early infeasibility test, the
+    // narrow-part seeds and the laplacian_smooth default): bit for bit with `preset: paper`.
+    c << "task: analyze\npreset: paper\ndataset: {manifest: "
+      << (tmp.path() / "manifest.csv").string()
       << ", n_samples: 64}\nmesher: {type: distmesh, params: {}}\n"
       << "analysis: {permutations: 99, figures: false}\n";
   }
@@ -79,8 +82,9 @@ TEST_CASE("the leaf and bee wing mapping experiments give the stored summaries",
                  0.03938093954944462, 0.46409866478904527, 0, 0, 2027}}) {
     SECTION(e.config) {
       fdaqc::test::TempDir tmp("reference_map");
-      const auto r = fdaqc::test::run_cli("run '" + fdaqc::test::source_path(e.config).string() +
-                                          "' --out '" + tmp.path().string() + "/out'");
+      const auto r =
+          fdaqc::test::run_cli("run '" + fdaqc::test::source_path(e.config).string() +
+                               "' --set preset=paper --out '" + tmp.path().string() + "/out'");
       INFO(r.output);
       REQUIRE(r.exit_code == 0);
       const auto j = nlohmann::json::parse(slurp(tmp.path() / "out/summary.json"));

@@ -32,7 +32,59 @@ void tag_key(const YAML::Node& map, const std::string& key, const std::string& t
     if (kv.first.IsScalar() && kv.first.Scalar() == key) kv.first.SetTag(tag);
 }
 
+// A plugin slot of `root` as a map ({type: ..., params: ...}), created with `default_type` if
+// absent and converted from the `slot: name` form.
+YAML::Node slot_map(YAML::Node& root, const std::string& slot, const std::string& default_type) {
+  YAML::Node node = root[slot];
+  if (!node || node.IsNull()) {
+    YAML::Node map(YAML::NodeType::Map);
+    map["type"] = default_type;
+    root[slot] = map;
+  } else if (node.IsScalar()) {
+    YAML::Node map(YAML::NodeType::Map);
+    map["type"] = node.Scalar();
+    root[slot] = map;
+  }
+  return root[slot];
+}
+
+// Sets `node[key]` to `value` unless the config sets it.
+void fill(YAML::Node node, const std::string& key, const std::string& value) {
+  if (!node[key]) node[key] = value;
+}
+
 }  // namespace
+
+void apply_preset(YAML::Node& root, const std::string& file) {
+  if (!root || !root.IsMap() || !root["preset"]) return;
+  const YAML::Node preset = root["preset"];
+  if (!preset.IsScalar())
+    config::fail(preset, file, "preset", "expected a preset name (none or paper)");
+  const std::string name = preset.Scalar();
+  if (name == "none") return;
+  if (name != "paper")
+    config::fail(preset, file, "preset", "unknown preset '" + name + "' (use none or paper)");
+  const RunConfig defaults;
+  // The paper's overlap correction (§3.1): truncate_smooth, 100 iterations, no stall test, no
+  // infeasibility test, no untangling; soft-landmark fallback as the plugin's default.
+  YAML::Node corrector = slot_map(root, "overlap_corrector", "truncate_smooth");
+  if (!corrector["type"]) corrector["type"] = "truncate_smooth";
+  if (corrector["type"].IsScalar() && corrector["type"].Scalar() == "truncate_smooth") {
+    if (!corrector["params"]) corrector["params"] = YAML::Node(YAML::NodeType::Map);
+    YAML::Node params = corrector["params"];
+    fill(params, "stall_iterations", "0");
+    fill(params, "untangle_rounds", "0");
+    fill(params, "infeasibility_test", "false");
+  }
+  // The paper's mesh (§3.1, §4): DistMesh with a uniform size, no narrow-part seeds.
+  YAML::Node mesher = slot_map(root, "mesher", defaults.mesher.type);
+  if (!mesher["type"]) mesher["type"] = defaults.mesher.type;
+  if (mesher["type"].IsScalar() &&
+      (mesher["type"].Scalar() == "distmesh" || mesher["type"].Scalar() == "cgal_delaunay")) {
+    if (!mesher["params"]) mesher["params"] = YAML::Node(YAML::NodeType::Map);
+    fill(mesher["params"], "narrow_width", "0");
+  }
+}
 
 void apply_override(YAML::Node& root, const std::string& assignment) {
   const auto eq = assignment.find('=');
@@ -124,6 +176,7 @@ LoadedConfig parse_run_config(const std::string& yaml_text, const std::string& f
   if (root && !root.IsNull() && !root.IsMap())
     config::fail(root, file, "", "the top level of a run config must be a map");
   for (const auto& o : overrides) apply_override(root, o);
+  apply_preset(root, file);
   LoadedConfig loaded;
   loaded.file = file;
   loaded.base_dir = base_dir;

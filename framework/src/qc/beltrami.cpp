@@ -42,10 +42,11 @@ BeltramiStats beltrami_stats(const BeltramiField& mu) {
   BeltramiStats s;
   double sum = 0.0;
   for (Eigen::Index t = 0; t < mu.size(); ++t) {
-    const double a = std::abs(mu[t]);
     const bool finite = std::isfinite(mu[t].real()) && std::isfinite(mu[t].imag());
     if (is_flipped(mu[t])) ++s.flipped;
     if (finite) {
+      // The one modulus per face: it enters d_QC (paper eq. dqc) itself.
+      const double a = std::abs(mu[t]);
       s.max_abs = std::max(s.max_abs, a);
       sum += a;
     } else {

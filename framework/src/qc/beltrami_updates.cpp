@@ -15,6 +15,10 @@ void truncate_beltrami(const BeltramiField& mu, double delta, bool smooth, Beltr
   if (!(delta > 0.0 && delta < 1.0))
     throw InputError("truncate_beltrami: delta must lie in (0, 1), got " + std::to_string(delta));
   out.resize(mu.size());
+  // One modulus per face, and only where it is needed (a flipped face's argument; the moduli of
+  // the mean-|μ| step, kept for its second pass): the flip test compares the squared modulus.
+  thread_local Eigen::VectorXd modulus;
+  if (smooth) modulus.resize(mu.size());
   double sum = 0.0;
   for (Eigen::Index t = 0; t < mu.size(); ++t) {
     Complex m = mu[t];
@@ -23,12 +27,15 @@ void truncate_beltrami(const BeltramiField& mu, double delta, bool smooth, Beltr
       m = std::isfinite(a) ? delta * m / a : Complex(0.0, 0.0);
     }
     out[t] = m;
-    sum += std::abs(m);
+    if (smooth) {
+      modulus[t] = std::abs(m);
+      sum += modulus[t];
+    }
   }
   if (!smooth || mu.size() == 0) return;
   const double mean = sum / static_cast<double>(mu.size());
   for (Eigen::Index t = 0; t < out.size(); ++t) {
-    const double a = std::abs(out[t]);
+    const double a = modulus[t];
     if (a > 0.0) out[t] *= mean / a;
   }
 }

@@ -10,6 +10,7 @@
 #include "fdaqc/core/errors.h"
 #include "fdaqc/mesh/geometry.h"
 #include "fdaqc/qc/beltrami.h"
+#include "fdaqc/qc/feasibility.h"
 
 namespace fdaqc {
 
@@ -29,7 +30,8 @@ Points2 stacked_targets(const MapConstraints& c) {
   return v;
 }
 
-void summarize_map(const MapConstraints& c, LbsSystems& systems, MapResult& r) {
+void summarize_map(const MapConstraints& c, LbsSystems& systems, MapResult& r,
+                   bool check_boundary) {
   const TriMesh& mesh = systems.mesh();
   beltrami_coefficient(systems.gradients(), mesh.faces, r.mapped, r.mu);
   const BeltramiStats s = beltrami_stats(r.mu);
@@ -42,6 +44,7 @@ void summarize_map(const MapConstraints& c, LbsSystems& systems, MapResult& r) {
     r.landmark_residuals[ki] =
         (r.mapped.row(c.landmark_vertices[k]) - c.landmark_targets.row(ki)).norm();
   }
+  if (!check_boundary) return;
   const std::vector<int>& loop =
       mesh.boundary_loop.empty() ? c.boundary_vertices : mesh.boundary_loop;
   Points2 image(static_cast<Eigen::Index>(loop.size()), 2);
@@ -70,7 +73,7 @@ void check_proposal(const BeltramiField& mu, Eigen::Index n_faces, const std::st
     throw InputError(where + " has " + std::to_string(mu.size()) + " coefficients for " +
                      std::to_string(n_faces) + " faces");
   for (Eigen::Index t = 0; t < mu.size(); ++t)
-    if (!(std::abs(mu[t]) < 1.0))
+    if (!(std::norm(mu[t]) < 1.0))  // squared modulus: no hypot per face
       throw InputError(where + " is not finite with |mu| < 1 at face " + std::to_string(t));
 }
 
@@ -84,7 +87,18 @@ class CorrectionRun {
         strategy_(strategy),
         loop_(loop),
         values_(stacked_targets(c)),
-        mu_solve_(BeltramiField::Zero(systems.mesh().n_faces())) {}
+        mu_solve_(BeltramiField::Zero(systems.mesh().n_faces())) {
+    // Every solve (hard or boundary-only) puts the boundary vertices at their targets, so the
+    // image of the boundary loop, and whether it is a simple CCW polygon, is that of the first
+    // solve when the loop consists of boundary vertices (docs/qc.md "Overlap correction").
+    const std::vector<int>& loop_vertices = systems.mesh().boundary_loop;
+    std::vector<char> is_boundary(static_cast<size_t>(systems.mesh().n_vertices()), 0);
+    for (int v : c.boundary_vertices) is_boundary[static_cast<size_t>(v)] = 1;
+    boundary_fixed_ = !loop_vertices.empty() || !c.boundary_vertices.empty();
+    for (int v : loop_vertices)
+      if (v < 0 || v >= systems.mesh().n_vertices() || !is_boundary[static_cast<size_t>(v)])
+        boundary_fixed_ = false;
+  }
 
   MapResult run() {
     BeltramiSystem& hard = systems_.hard();
@@ -93,6 +107,14 @@ class CorrectionRun {
       r_.branch = "no_overlap";
     } else if (loop_.max_iterations <= 0 && !loop_.soft_fallback) {
       r_.branch = "none";
+    } else if (loop_.infeasibility_test && hard_infeasible()) {
+      // No hard re-solve or untangling can remove the certified flips: relax the landmarks at
+      // once if that can help, else report the map as it is.
+      if (loop_.soft_fallback && !c_.landmark_vertices.empty() && !boundary_infeasible() &&
+          fallback())
+        r_.branch = "fallback_soft_landmarks";
+      else
+        r_.branch = "infeasible";
     } else {
       iterate(hard);
       if (untangle())
@@ -112,8 +134,23 @@ class CorrectionRun {
   // Solves with mu_solve_, measures the map and logs it as `iteration`.
   void solve(BeltramiSystem& system, const Points2& values, int iteration) {
     if (system.solve(mu_solve_, values, r_.mapped) != Status::kSuccess) converged_ = false;
-    summarize_map(c_, systems_, r_);
+    const bool check_boundary = !boundary_fixed_ || r_.log.empty();
+    summarize_map(c_, systems_, r_, check_boundary);
     r_.log.push_back(log_entry(iteration, r_));
+  }
+
+  // The certificate of qc/feasibility.h with every hard constraint (boundary and landmarks)
+  // held where the μ = 0 map puts it.
+  bool hard_infeasible() {
+    std::vector<int> fixed = c_.boundary_vertices;
+    fixed.insert(fixed.end(), c_.landmark_vertices.begin(), c_.landmark_vertices.end());
+    certificate_ = find_infeasible_faces(systems_.mesh(), fixed, r_.mapped);
+    return certificate_.any();
+  }
+
+  // The same with the boundary alone (what the soft-landmark fallback keeps).
+  bool boundary_infeasible() const {
+    return find_infeasible_faces(systems_.mesh(), c_.boundary_vertices, r_.mapped).any();
   }
 
   // Asks the strategy for the next μ; on a proposal it becomes mu_solve_.
@@ -173,7 +210,18 @@ class CorrectionRun {
     std::ostringstream m;
     m << loop_.name << ": " << r_.branch << " after " << r_.iterations << " iteration(s), "
       << r_.flipped_faces << " flipped face(s)";
-    if (r_.branch == "fallback_soft_landmarks") {
+    if (r_.branch == "infeasible") {
+      r_.status = Status::kInfeasible;
+      m << ": no bijective map keeps the constraints (";
+      if (!certificate_.vertices.empty())
+        m << certificate_.vertices.size() << " free vertex(es) with every neighbour constrained "
+          << "and no valid position, e.g. vertex " << certificate_.vertices.front();
+      if (!certificate_.vertices.empty() && !certificate_.pinned_faces.empty()) m << "; ";
+      if (!certificate_.pinned_faces.empty())
+        m << certificate_.pinned_faces.size() << " face(s) with three constrained corners "
+          << "mapped clockwise, e.g. face " << certificate_.pinned_faces.front();
+      m << ")";
+    } else if (r_.branch == "fallback_soft_landmarks") {
       r_.status = Status::kFallback;
       const Eigen::VectorXd& res = r_.landmark_residuals;
       m << ", landmark residual max " << (res.size() ? res.maxCoeff() : 0.0) << " mean "
@@ -197,7 +245,9 @@ class CorrectionRun {
   BeltramiField mu_solve_;  // the μ of the last solve
   BeltramiField proposal_;
   MapResult r_;
+  InfeasibleFaces certificate_;
   bool converged_ = true;
+  bool boundary_fixed_ = false;  // the boundary loop is made of constrained vertices
 };
 
 }  // namespace

@@ -190,7 +190,13 @@ struct RunConfig {
   config::PluginSlot registrar{"shift_sparse_dp", {}, {}, "registrar"};
   config::PluginSlot mesher{"distmesh", {}, {}, "mesher"};
   config::PluginSlot beltrami_solver{"lbs_cholmod", {}, {}, "beltrami_solver"};
-  config::PluginSlot overlap_corrector{"truncate_smooth", {}, {}, "overlap_corrector"};
+  /// Fills the keys a config does not set with a named set of choices (apply_preset): "none",
+  /// or "paper" (the paper's algorithm: truncate_smooth without stall or infeasibility test,
+  /// uniform mesh; docs/qc.md "The default corrector").
+  std::string preset = "none";
+  /// laplacian_smooth, chosen on the shipped collections (docs/qc.md "The default corrector");
+  /// the paper's truncate_smooth by name or with `preset: paper`.
+  config::PluginSlot overlap_corrector{"laplacian_smooth", {}, {}, "overlap_corrector"};
   std::vector<config::PluginSlot> metrics;
   config::PluginSlot clusterer{"gen_communities", {}, {}, "clusterer"};
   int threads = 0;  ///< worker threads; 0 = all cores
@@ -199,6 +205,10 @@ struct RunConfig {
   template <class V>
   void visit(V& v) {
     v.choice("task", task, "what the run does", {"inspect", "map", "morph", "analyze"});
+    v.choice("preset", preset,
+             "fill unset keys with a named set of choices: none, or paper (the paper's "
+             "truncate_smooth loop and uniform mesh)",
+             {"none", "paper"});
     v.field("dataset", dataset, "the collection to load");
     v.field("inspect", inspect, "options of the inspect task");
     v.field("map", map, "options of the map task");
@@ -227,6 +237,12 @@ struct LoadedConfig {
 /// Applies one `key.path=value` override to a YAML tree (value parsed as YAML). Throws
 /// ConfigError for a malformed override.
 void apply_override(YAML::Node& root, const std::string& assignment);
+
+/// Applies the config's `preset` (RunConfig::preset) to a YAML tree after the file and the
+/// overrides: every key of the preset the tree does not set is set (a plugin's params only when
+/// the slot names the preset's plugin). "none" or no preset: unchanged. Throws ConfigError for
+/// an unknown preset (with its location).
+void apply_preset(YAML::Node& root, const std::string& file);
 
 /// Reads and strictly checks a config file, applying `overrides` first. Throws IOError if the
 /// file cannot be read, ConfigError for any problem in it (with file:line:col and key path).

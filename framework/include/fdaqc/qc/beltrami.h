@@ -10,7 +10,9 @@ namespace fdaqc {
 
 /// The one overlap test (docs/method.md §5), used both for counting and for truncating: a face is
 /// flipped when |μ| ≥ 1 or μ is not finite (degenerate image).
-inline bool is_flipped(const Complex& mu) { return !(std::abs(mu) < 1.0); }
+/// |μ| ≥ 1 or non-finite, tested on the squared modulus (no square root or hypot: it runs on
+/// every face of every solve of the correction loop).
+inline bool is_flipped(const Complex& mu) { return !(std::norm(mu) < 1.0); }
 
 /// μ per face (#F) of the map source mesh → `mapped` (#V by 2). A face whose image is
 /// degenerate (f_z = 0) gets a non-finite μ (counted as flipped by is_flipped). Throws

@@ -17,8 +17,11 @@ namespace fdaqc {
 
 /// Settings of the shared correction loop; the μ-update is the strategy's.
 struct CorrectionLoop {
-  int max_iterations = 100;   ///< hard re-solves after the first μ = 0 solve (0 = none)
-  int stall_iterations = 0;   ///< > 0: stop when the flipped count has not fallen for this many
+  int max_iterations = 100;  ///< hard re-solves after the first μ = 0 solve (0 = none)
+  int stall_iterations = 0;  ///< > 0: stop when the flipped count has not fallen for this many
+  /// Early infeasibility test (qc/feasibility.h): a folded μ = 0 map whose constraints admit no
+  /// bijective map is reported at once (branch and status "infeasible"; false = the paper).
+  bool infeasibility_test = false;
   int untangle_rounds = 0;    ///< > 0: local untangling if overlaps remain (untangle_flipped_faces)
   bool soft_fallback = true;  ///< boundary-only solve if overlaps remain at the end
   std::string name = "corrector";  ///< corrector name for messages
@@ -31,9 +34,15 @@ struct CorrectionLoop {
 /// constraint kept (branch "untangled" when that removes them); then, if landmarks exist and
 /// soft_fallback, one boundary-only solve with the strategy's fallback proposal. When the map
 /// folds but max_iterations ≤ 0 and !soft_fallback, nothing is tried (branch "none").
+/// With infeasibility_test, a folded μ = 0 map is first checked with find_infeasible_faces():
+/// if no bijective map keeps every hard constraint, no hard re-solve or untangling is made;
+/// the soft-landmark fallback is still tried when landmarks exist, soft_fallback is set and the
+/// boundary alone admits a bijective map; otherwise branch "infeasible", status kInfeasible,
+/// 0 iterations.
 /// Fills every field of MapResult: branch ∈ {"no_overlap", "corrected", "untangled",
-/// "fallback_soft_landmarks", "cap", "none"}, status (kSuccess; kFallback for the soft branch;
-/// kNoConvergence when overlaps remain or an iterative solve did not converge), the
+/// "fallback_soft_landmarks", "cap", "none", "infeasible"}, status (kSuccess; kFallback for the
+/// soft branch; kInfeasible for "infeasible"; kNoConvergence when overlaps remain otherwise or
+/// an iterative solve did not converge), the
 /// per-iteration log (iteration 0 = μ = 0 solve; an untangled map or the fallback solve is
 /// logged last), landmark residuals and boundary_in_order. Throws InputError if `constraints`
 /// do not match the systems' vertex sets or sizes, or if the strategy proposes a μ that is not
@@ -68,8 +77,10 @@ class StrategyCorrector final : public OverlapCorrector {
 /// Throws InputError if the sizes disagree or values are non-finite.
 Points2 stacked_targets(const MapConstraints& constraints);
 
-/// Fills mu, flipped_faces, max/mean |μ|, landmark residuals and boundary_in_order of `result`
-/// from result.mapped (#V by 2).
-void summarize_map(const MapConstraints& constraints, LbsSystems& systems, MapResult& result);
+/// Fills mu, flipped_faces, max/mean |μ|, landmark residuals and (if check_boundary)
+/// boundary_in_order of `result` from result.mapped (#V by 2). The boundary test is O(#B²);
+/// the loop makes it once per map, since every solve keeps the boundary where the first put it.
+void summarize_map(const MapConstraints& constraints, LbsSystems& systems, MapResult& result,
+                   bool check_boundary = true);
 
 }  // namespace fdaqc
