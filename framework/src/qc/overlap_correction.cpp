@@ -73,7 +73,7 @@ void check_proposal(const BeltramiField& mu, Eigen::Index n_faces, const std::st
     throw InputError(where + " has " + std::to_string(mu.size()) + " coefficients for " +
                      std::to_string(n_faces) + " faces");
   for (Eigen::Index t = 0; t < mu.size(); ++t)
-    if (!(std::norm(mu[t]) < 1.0))  // squared modulus: no hypot per face
+    if (is_flipped(mu[t]))  // |μ| < 1 exactly as the solvers check it, hypot only near 1
       throw InputError(where + " is not finite with |mu| < 1 at face " + std::to_string(t));
 }
 

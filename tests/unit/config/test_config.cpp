@@ -184,12 +184,46 @@ TEST_CASE("run config: --set overrides and strict top level", "[config]") {
   // config that does not name the slot; a metric (no default plugin) must name its type.
   auto defaulted = fdaqc::parse_run_config("overlap_corrector: {params: {delta: 0.8}}\n", "r.yaml",
                                            "/", {"registrar.params.max_step=4"});
-  CHECK(defaulted.config.overlap_corrector.type == "truncate_smooth");
+  CHECK(defaulted.config.overlap_corrector.type == "laplacian_smooth");
   CHECK(defaulted.config.overlap_corrector.params["delta"].as<double>() == 0.8);
   CHECK(defaulted.config.registrar.type == "shift_sparse_dp");
   CHECK(defaulted.config.registrar.params["max_step"].as<int>() == 4);
   CHECK_THROWS_WITH(fdaqc::parse_run_config("metrics:\n  - {params: {}}\n", "r.yaml", "/", {}),
                     Contains("metrics[0]") && Contains("missing 'type'"));
+}
+
+TEST_CASE("preset: paper fills the keys a config does not set with the paper's choices",
+          "[config]") {
+  using Catch::Matchers::Contains;
+  // Nothing set: the paper's corrector and loop, the uniform mesh.
+  const auto paper = fdaqc::parse_run_config("preset: paper\n", "p.yaml", "/", {});
+  CHECK(paper.config.preset == "paper");
+  CHECK(paper.config.overlap_corrector.type == "truncate_smooth");
+  CHECK(paper.config.overlap_corrector.params["stall_iterations"].as<int>() == 0);
+  CHECK(paper.config.overlap_corrector.params["untangle_rounds"].as<int>() == 0);
+  CHECK(!paper.config.overlap_corrector.params["infeasibility_test"].as<bool>());
+  CHECK(paper.config.mesher.type == "distmesh");
+  CHECK(paper.config.mesher.params["narrow_width"].as<double>() == 0.0);
+  // --set preset=paper works on any config; what the config sets wins.
+  const auto kept = fdaqc::parse_run_config(
+      "mesher: cgal_delaunay\noverlap_corrector: {type: truncate_smooth, params: "
+      "{stall_iterations: 7}}\n",
+      "k.yaml", "/", {"preset=paper"});
+  CHECK(kept.config.mesher.type == "cgal_delaunay");
+  CHECK(kept.config.mesher.params["narrow_width"].as<double>() == 0.0);
+  CHECK(kept.config.overlap_corrector.params["stall_iterations"].as<int>() == 7);
+  CHECK(!kept.config.overlap_corrector.params["infeasibility_test"].as<bool>());
+  // Another corrector named by the config keeps its own defaults.
+  const auto other = fdaqc::parse_run_config("preset: paper\noverlap_corrector: laplacian_smooth\n",
+                                             "o.yaml", "/", {});
+  CHECK(other.config.overlap_corrector.type == "laplacian_smooth");
+  CHECK(!other.config.overlap_corrector.params["stall_iterations"]);
+  // No preset: the defaults (laplacian_smooth, narrow-part seeds).
+  const auto none = fdaqc::parse_run_config("task: analyze\n", "n.yaml", "/", {});
+  CHECK(none.config.preset == "none");
+  CHECK(none.config.overlap_corrector.type == "laplacian_smooth");
+  CHECK_THROWS_WITH(fdaqc::parse_run_config("preset: papr\n", "u.yaml", "/", {}),
+                    Contains("u.yaml:1") && Contains("unknown preset 'papr'"));
 }
 
 namespace {

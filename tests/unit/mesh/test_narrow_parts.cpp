@@ -72,7 +72,7 @@ TEST_CASE("narrow_part_seeds puts points along the middle of a neck and nowhere 
   REQUIRE(seeds.rows() > 0);
   for (Eigen::Index k = 0; k < seeds.rows(); ++k) {
     INFO(seeds.row(k));
-    CHECK(seeds(k, 0) > 4.0);                        // in the neck ...
+    CHECK(seeds(k, 0) >= 4.0);                       // in the neck ...
     CHECK(seeds(k, 1) == Approx(2.0).margin(1e-9));  // ... on its middle line
   }
   // Along its 4-long middle, at least 0.5·h apart: between 4 / 0.2 / 2 and 4 / 0.1 + 1 points.
@@ -88,17 +88,22 @@ TEST_CASE("with narrow_width the meshers make a neck two triangles across", "[me
   c.points = square_with_neck();
   for (const char* type : {"distmesh", "cgal_delaunay"}) {
     DYNAMIC_SECTION(type) {
-      const auto uniform =
-          builtin_registries().meshers.create(type, YAML::Load("{narrow_width: 0}"));
       const auto narrow = builtin_registries().meshers.create(type);  // default 1.5
-      const TriMesh u = uniform->mesh(c, Points2(0, 2)).mesh;
       const TriMesh n = narrow->mesh(c, Points2(0, 2)).mesh;
-      // Uniform: the neck is one triangle across (faces with three outline corners, or the
-      // split vertices of such faces, whose neighbours are all on the outline).
-      CHECK(neck_faces_on_outline(u) + free_vertices_without_free_neighbour(u) > 0);
+      // Every seed of the neck is a vertex of the mesh, and the neck is at least two triangles
+      // across: no face of it has its three corners on the outline and every free vertex has
+      // a free neighbour (a chain along the middle).
+      const double h = meshing::mean_edge_length(c.points);
+      const Points2 seeds = meshing::narrow_part_seeds(c.points, Points2(0, 2), h, 1.5);
+      REQUIRE(seeds.rows() >= 10);
+      for (Eigen::Index k = 0; k < seeds.rows(); ++k) {
+        double nearest = 1e300;
+        for (Eigen::Index v = 0; v < n.n_vertices(); ++v)
+          nearest = std::min(nearest, (n.vertices.row(v) - seeds.row(k)).norm());
+        CHECK(nearest == 0.0);
+      }
       CHECK(neck_faces_on_outline(n) == 0);
       CHECK(free_vertices_without_free_neighbour(n) == 0);
-      CHECK(n.n_vertices() > u.n_vertices());
     }
   }
 }

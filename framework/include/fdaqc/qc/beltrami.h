@@ -10,9 +10,11 @@ namespace fdaqc {
 
 /// The one overlap test (docs/method.md §5), used both for counting and for truncating: a face is
 /// flipped when |μ| ≥ 1 or μ is not finite (degenerate image).
-/// |μ| ≥ 1 or non-finite, tested on the squared modulus (no square root or hypot: it runs on
-/// every face of every solve of the correction loop).
-inline bool is_flipped(const Complex& mu) { return !(std::norm(mu) < 1.0); }
+/// |μ| ≥ 1 or non-finite. It runs on every face of every solve of the correction loop, so the
+/// modulus (a hypot) is computed only where the squared modulus does not settle it: |μ|² < 0.999
+/// implies |μ| < 1 whatever the rounding, and near 1 the test is the exact |μ| < 1 of the
+/// solvers' check (a face with |μ|² < 1 can still have a rounded |μ| of 1).
+inline bool is_flipped(const Complex& mu) { return !(std::norm(mu) < 0.999 || std::abs(mu) < 1.0); }
 
 /// μ per face (#F) of the map source mesh → `mapped` (#V by 2). A face whose image is
 /// degenerate (f_z = 0) gets a non-finite μ (counted as flipped by is_flipped). Throws
