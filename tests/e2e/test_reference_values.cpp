@@ -73,11 +73,12 @@ TEST_CASE("the small MPEG-7 analysis gives the stored matrices and pair table",
   // branch: everything but the time and the error text.
   CHECK(leading_columns(slurp(out / "pairs.csv"), 11) == slurp(ref / "mpeg7_small_pairs.csv"));
 
-  // One registration per pair (the default): the pairs i → j with i < j are the stored ones,
-  // and j → i has their d_FDA.
+  // One registration per pair (the default; set explicitly over the preset): the pairs i → j with i
+  // < j are the stored ones, and j → i has their d_FDA.
   const auto once = tmp.path() / "once";
   const auto r1 = fdaqc::test::run_cli("analyze '" + (tmp.path() / "run.yaml").string() +
-                                       "' --threads 2 --out '" + once.string() + "'");
+                                       "' --threads 2 --set registration.once_per_pair=true " +
+                                       "--out '" + once.string() + "'");
   INFO(r1.output);
   REQUIRE(r1.exit_code == 0);
   std::istringstream stored(leading_columns(slurp(ref / "mpeg7_small_pairs.csv"), 11));

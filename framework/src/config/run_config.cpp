@@ -76,6 +76,9 @@ void apply_preset(YAML::Node& root, const std::string& file) {
     fill(params, "untangle_rounds", "0");
     fill(params, "infeasibility_test", "false");
   }
+  // The paper registers both directions of every pair (docs/registration.md).
+  if (!root["registration"]) root["registration"] = YAML::Node(YAML::NodeType::Map);
+  if (root["registration"].IsMap()) fill(root["registration"], "once_per_pair", "false");
   // The paper's mesh (§3.1, §4): DistMesh with a uniform size, no narrow-part seeds.
   YAML::Node mesher = slot_map(root, "mesher", defaults.mesher.type);
   if (!mesher["type"]) mesher["type"] = defaults.mesher.type;

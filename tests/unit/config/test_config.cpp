@@ -204,6 +204,7 @@ TEST_CASE("preset: paper fills the keys a config does not set with the paper's c
   CHECK(!paper.config.overlap_corrector.params["infeasibility_test"].as<bool>());
   CHECK(paper.config.mesher.type == "distmesh");
   CHECK(paper.config.mesher.params["narrow_width"].as<double>() == 0.0);
+  CHECK(!paper.config.registration.once_per_pair);  // both directions registered
   // --set preset=paper works on any config; what the config sets wins.
   const auto kept = fdaqc::parse_run_config(
       "mesher: cgal_delaunay\noverlap_corrector: {type: truncate_smooth, params: "
@@ -222,6 +223,7 @@ TEST_CASE("preset: paper fills the keys a config does not set with the paper's c
   const auto none = fdaqc::parse_run_config("task: analyze\n", "n.yaml", "/", {});
   CHECK(none.config.preset == "none");
   CHECK(none.config.overlap_corrector.type == "laplacian_smooth");
+  CHECK(none.config.registration.once_per_pair);
   CHECK_THROWS_WITH(fdaqc::parse_run_config("preset: papr\n", "u.yaml", "/", {}),
                     Contains("u.yaml:1") && Contains("unknown preset 'papr'"));
 }

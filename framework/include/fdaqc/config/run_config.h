@@ -211,7 +211,7 @@ struct RunConfig {
   config::PluginSlot beltrami_solver{"lbs_cholmod", {}, {}, "beltrami_solver"};
   /// Fills the keys a config does not set with a named set of choices (apply_preset): "none",
   /// or "paper" (the paper's algorithm: truncate_smooth without stall or infeasibility test,
-  /// uniform mesh; docs/qc.md "The default corrector").
+  /// uniform mesh, both directions of a pair registered; docs/qc.md "The default corrector").
   std::string preset = "none";
   /// laplacian_smooth, chosen on the shipped collections (docs/qc.md "The default corrector");
   /// the paper's truncate_smooth by name or with `preset: paper`.
