@@ -8,6 +8,7 @@ int bench_registration(int argc, char** argv);
 int bench_lbs(int argc, char** argv);
 int bench_map(int argc, char** argv);
 int bench_analysis(int argc, char** argv);
+int bench_template(int argc, char** argv);
 
 namespace {
 
@@ -27,6 +28,9 @@ const Entry kEntries[] = {
     {"analysis", bench_analysis,
      "whole pairwise analysis: 12/24/48 Kew leaves (time vs pairs) and 28 bee wings "
      "(docs/method.md §9)"},
+    {"template", bench_template,
+     "template-based FDA-QC (mean, one map per specimen, morphospace): 50/100/200 Kew leaves "
+     "and 28 bee wings (docs/template.md)"},
 };
 
 void usage() {

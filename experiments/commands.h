@@ -17,5 +17,6 @@ void add_ablate_command(CLI::App& app);
 void add_morph_command(CLI::App& app);
 void add_cluster_command(CLI::App& app);
 void add_export_outlines_command(CLI::App& app);
+void add_template_command(CLI::App& app);
 
 }  // namespace fdaqc::cli

@@ -37,6 +37,7 @@ int main(int argc, char** argv) {
   fdaqc::cli::add_ablate_command(app);
   fdaqc::cli::add_plugins_command(app);
   fdaqc::cli::add_export_outlines_command(app);
+  fdaqc::cli::add_template_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -11,6 +11,7 @@
 #include "fdaqc/pipeline/morph_run.h"
 #include "fdaqc/pipeline/resolve.h"
 #include "fdaqc/pipeline/run_folder.h"
+#include "fdaqc/template/template_run.h"
 #include "mpi_support.h"
 #include "plugins/register_builtin.h"
 
@@ -136,6 +137,13 @@ std::filesystem::path execute_run(const LoadedConfig& loaded_in, const RunReques
       run_analyze(loaded, pipeline, analyze, folder);
     } else if (task == "morph") {
       run_morph(loaded, pipeline, folder);
+    } else if (task == "template") {
+      const TemplateSummary t = run_template(loaded, pipeline, threads, request.resume, folder);
+      std::cout << "template of " << t.specimens << " specimens: " << t.iterations
+                << " Karcher updates (" << t.karcher_status
+                << ", |grad| " << t.gradient_norm << "), mean d_FDA " << t.mean_d_fda
+                << ", mean d_QC " << t.mean_d_qc << ", joint PC1 " << 100 * t.joint_pc1_ratio
+                << " %, " << t.total_seconds << " s\n";
     } else {
       throw ConfigError(loaded.file + ": task '" + task + "' is not available yet");
     }

@@ -4,7 +4,7 @@
 # cycle; `scripts/check_modules.sh` (ctest -R module_graph) checks every #include against it.
 # Layers (docs/dependencies.md):
 #   core -> curve, mesh, io, viz -> interfaces -> qc, analysis, config -> morph, registry
-#   -> pipeline -> mpi
+#   -> pipeline -> mpi, template
 # `interfaces` and `registry` are header-only (INTERFACE) libraries.
 
 fdaqc_add_module(core
@@ -96,6 +96,13 @@ if(FDAQC_MPI_FOUND)
   target_compile_definitions(fdaqc_mpi PRIVATE FDAQC_HAVE_MPI=1 OMPI_SKIP_MPICXX=1
                                                MPICH_SKIP_MPICXX=1)
 endif()
+
+# Template-based FDA-QC (docs/template.md): the elastic mean outline, one map per specimen from
+# the template, the morphospace (PCA) and the `template` task.
+fdaqc_add_module(template
+  SOURCES karcher_mean.cpp morphospace.cpp template_maps.cpp template_run.cpp
+  PUBLIC config core curve interfaces pipeline Eigen3::Eigen
+  PRIVATE analysis io mesh morph viz nlohmann_json::nlohmann_json)
 
 # Everything at once, for plugins, the CLI, benchmarks and tests.
 add_library(fdaqc_framework INTERFACE)

@@ -28,6 +28,8 @@ ResolvedPipeline resolve_pipeline(const LoadedConfig& loaded, const Registries& 
   ResolvedPipeline out;
   out.resolved = config::write_options(c);
   out.resolved["dataset"]["manifest"] = resolve_path(loaded, c.dataset.manifest);
+  if (!c.template_.compare.empty())
+    out.resolved["template"]["compare"] = resolve_path(loaded, c.template_.compare);
   if (c.task == "map") {
     // Checked here so that a map config without its pair fails before a run folder exists.
     out.resolved["map"]["source"] = resolve_specimen_reference(loaded, c.map.source, "map.source");

@@ -95,6 +95,7 @@ YAML::Node relocatable_config(const YAML::Node& resolved, const std::filesystem:
   relocate("dataset", "manifest");
   relocate("map", "source");
   relocate("map", "target");
+  relocate("template", "compare");
   return out;
 }
 

@@ -132,6 +132,36 @@ struct MorphTaskOptions {
   }
 };
 
+/// Options of the `template` task (docs/template.md): the elastic mean outline, one FDA-QC map
+/// template → specimen, the morphospace and its statistics.
+struct TemplateTaskOptions {
+  int max_iterations = 30;  ///< Karcher mean: exponential-map updates at most
+  double tolerance = 1e-4;  ///< Karcher mean: stop when the mean shooting vector is shorter (rad)
+  double step = 1.0;        ///< Karcher mean: step of the update (halved when the cost rises)
+  double beta = 0.5;        ///< boundary weight of the joint PCA (paper's β)
+  int components = 10;      ///< principal components kept
+  int permutations = 999;   ///< PERMANOVA on the template dissimilarity (0 = none)
+  std::vector<std::string> groups;  ///< two labels for the group-mean morph (empty = the two largest)
+  std::string compare;  ///< all-pairs D matrix CSV of an analyze run (rank correlation); optional
+  bool figures = true;
+  template <class V>
+  void visit(V& v) {
+    v.field("max_iterations", max_iterations, "Karcher mean: updates at most",
+            config::Range{0, 10000});
+    v.field("tolerance", tolerance, "Karcher mean: gradient norm at which it stops (rad)",
+            config::Range{1e-12, 1});
+    v.field("step", step, "Karcher mean: step of the exponential-map update", config::Range{1e-6, 1});
+    v.field("beta", beta, "boundary weight of the joint PCA", config::Range{0, 1});
+    v.field("components", components, "principal components kept", config::Range{1, 1000});
+    v.field("permutations", permutations, "PERMANOVA permutations (0 = no test)",
+            config::Range{0, 1000000});
+    v.field("groups", groups, "two labels whose group means are morphed (empty = two largest)");
+    v.field("compare", compare,
+            "all-pairs dissimilarity matrix CSV to rank-correlate with (relative to the config)");
+    v.field("figures", figures, "write the mean, morphospace, deformation and growth figures");
+  }
+};
+
 /// How a run draws its figures (docs/figures.md): page size, PNG resolution, font size, file
 /// formats and colour maps. Only drawing: no number a run writes depends on these.
 struct FiguresConfig {
@@ -180,12 +210,13 @@ struct FiguresConfig {
 };
 
 struct RunConfig {
-  std::string task = "inspect";  ///< inspect | map | morph | analyze
+  std::string task = "inspect";  ///< inspect | map | morph | analyze | template
   DatasetConfig dataset;
   InspectOptions inspect;
   MapTaskOptions map;
   AnalysisOptions analysis;
   MorphTaskOptions morph;
+  TemplateTaskOptions template_;
   FiguresConfig figures;
   config::PluginSlot registrar{"shift_sparse_dp", {}, {}, "registrar"};
   config::PluginSlot mesher{"distmesh", {}, {}, "mesher"};
@@ -198,12 +229,13 @@ struct RunConfig {
 
   template <class V>
   void visit(V& v) {
-    v.choice("task", task, "what the run does", {"inspect", "map", "morph", "analyze"});
+    v.choice("task", task, "what the run does", {"inspect", "map", "morph", "analyze", "template"});
     v.field("dataset", dataset, "the collection to load");
     v.field("inspect", inspect, "options of the inspect task");
     v.field("map", map, "options of the map task");
     v.field("analysis", analysis, "options of the analyze task");
     v.field("morph", morph, "options of the morph task");
+    v.field("template", template_, "options of the template task");
     v.field("figures", figures, "how figures are drawn (size, dpi, font, formats, colour maps)");
     v.field("registrar", registrar, "boundary registrar plugin (fdaqc plugins)");
     v.field("mesher", mesher, "mesher plugin");

@@ -1,0 +1,187 @@
+// Template-based FDA-QC (template/*.h, docs/template.md): known answers for the elastic Karcher
+// mean, the template maps and the morphospace.
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "fdaqc/config/run_config.h"
+#include "fdaqc/core/errors.h"
+#include "fdaqc/pipeline/morph_pair.h"
+#include "fdaqc/pipeline/resolve.h"
+#include "fdaqc/template/karcher_mean.h"
+#include "fdaqc/template/morphospace.h"
+#include "fdaqc/template/template_maps.h"
+#include "plugins/register_builtin.h"
+
+namespace {
+
+using fdaqc::Points2;
+
+struct Plugins {
+  fdaqc::LoadedConfig loaded = fdaqc::parse_run_config("", "<test>", ".", {});
+  fdaqc::ResolvedPipeline p = fdaqc::resolve_pipeline(loaded, fdaqc::builtin_registries());
+};
+
+// A smooth, asymmetric closed curve r(t) = 1 + a2 cos 2t + a3 sin 3t, sampled at t = w(s_k) for
+// M uniform s_k: w re-parameterises it (w(s) = s + c sin s keeps it monotone for |c| < 1).
+fdaqc::ClosedCurve blob(double a2, double a3, int m = 400, double reparam = 0.0, int start = 0,
+                        double angle = 0.0, double scale = 1.0, fdaqc::Vec2 shift = {0, 0}) {
+  fdaqc::ClosedCurve c;
+  c.points.resize(m, 2);
+  for (int k = 0; k < m; ++k) {
+    const double s = 2.0 * M_PI * ((k + start) % m) / m;
+    const double t = s + reparam * std::sin(s);
+    const double r = 1.0 + a2 * std::cos(2 * t) + a3 * std::sin(3 * t);
+    const double x = r * std::cos(t), y = r * std::sin(t);
+    c.points(k, 0) = scale * (std::cos(angle) * x - std::sin(angle) * y) + shift.x();
+    c.points(k, 1) = scale * (std::sin(angle) * x + std::cos(angle) * y) + shift.y();
+  }
+  return c;
+}
+
+constexpr int kSamples = 100;
+
+}  // namespace
+
+TEST_CASE("the Karcher mean of similar, re-started, re-parameterised copies is the shape",
+          "[template]") {
+  Plugins plugins;
+  const fdaqc::SrvfCurve shape = fdaqc::prepare_srvf_curve(blob(0.2, 0.1), kSamples);
+  std::vector<fdaqc::SrvfCurve> copies;
+  copies.push_back(
+      fdaqc::prepare_srvf_curve(blob(0.2, 0.1, 400, 0.3, 37, 0.8, 2.5, {3, -1}), kSamples));
+  copies.push_back(
+      fdaqc::prepare_srvf_curve(blob(0.2, 0.1, 400, -0.2, 211, -1.9, 0.4, {-5, 2}), kSamples));
+  copies.push_back(
+      fdaqc::prepare_srvf_curve(blob(0.2, 0.1, 400, 0.1, 305, 2.7, 1.3, {0, 7}), kSamples));
+  fdaqc::KarcherOptions options;
+  const fdaqc::KarcherMean mean = fdaqc::karcher_mean(copies, *plugins.p.registrar, options);
+  for (double g : mean.gradient_history) UNSCOPED_INFO("gradient " << g);
+  CHECK(mean.converged);
+  const double d = plugins.p.registrar->register_pair(mean.mean, shape).distance;
+  INFO("d_FDA(mean, shape) = " << d << ", iterations " << mean.iterations);
+  CHECK(d <= 1e-3);
+  // Collection size and position: the mean length and centroid of the copies.
+  CHECK(mean.mean_length == Approx((copies[0].length + copies[1].length + copies[2].length) / 3));
+}
+
+TEST_CASE("the Karcher mean of two shapes is the midpoint of their geodesic", "[template]") {
+  Plugins plugins;
+  const fdaqc::SrvfCurve a = fdaqc::prepare_srvf_curve(blob(0.25, 0.0), kSamples);
+  const fdaqc::SrvfCurve b =
+      fdaqc::prepare_srvf_curve(blob(0.0, 0.2, 400, 0.0, 50, 1.0, 3.0, {2, 2}), kSamples);
+  const fdaqc::KarcherMean mean = fdaqc::karcher_mean({a, b}, *plugins.p.registrar);
+  for (double g : mean.gradient_history) UNSCOPED_INFO("gradient " << g);
+  // The DP registrations leave |v̄| ≈ 0.04 θ here: the iteration ends when no step lowers the cost.
+  CHECK((mean.converged || mean.stalled));
+  CHECK(mean.iterations >= 1);
+  // The morph's boundary at τ = 0.5 (morph/boundary_path.h) of the registered pair a → b.
+  const fdaqc::RegistrationResult r = plugins.p.registrar->register_pair(a, b);
+  const fdaqc::BoundaryPath path(a, fdaqc::boundary_targets(r, b), r.rotation);
+  const fdaqc::SrvfCurve mid =
+      fdaqc::prepare_srvf_curve(fdaqc::ClosedCurve{path.at(0.5).points}, kSamples);
+  const double d_mid = plugins.p.registrar->register_pair(mean.mean, mid).distance;
+  const double d_a = plugins.p.registrar->register_pair(mean.mean, a).distance;
+  const double d_b = plugins.p.registrar->register_pair(mean.mean, b).distance;
+  INFO("theta " << path.angle() << " d(mean, mid) " << d_mid << " d(mean,a) " << d_a
+                << " d(mean,b) " << d_b << " iterations " << mean.iterations);
+  CHECK(d_mid <= 0.05 * path.angle());
+  CHECK(d_a == Approx(d_b).margin(0.05 * path.angle()));
+  CHECK(d_a + d_b == Approx(path.angle()).margin(0.05 * path.angle()));
+}
+
+TEST_CASE("the Karcher mean is the same for 1 and 2 threads", "[template]") {
+  Plugins plugins;
+  std::vector<fdaqc::SrvfCurve> shapes;
+  for (int k = 0; k < 5; ++k)
+    shapes.push_back(fdaqc::prepare_srvf_curve(
+        blob(0.05 * k, 0.2 - 0.03 * k, 400, 0.0, 17 * k, 0.5 * k), kSamples));
+  fdaqc::KarcherOptions one, two;
+  two.threads = 2;
+  const fdaqc::KarcherMean m1 = fdaqc::karcher_mean(shapes, *plugins.p.registrar, one);
+  const fdaqc::KarcherMean m2 = fdaqc::karcher_mean(shapes, *plugins.p.registrar, two);
+  CHECK(m1.iterations == m2.iterations);
+  CHECK((m1.mean.q - m2.mean.q).cwiseAbs().maxCoeff() == 0.0);
+  for (size_t i = 0; i < shapes.size(); ++i)
+    CHECK((m1.shapes[i].velocity - m2.shapes[i].velocity).cwiseAbs().maxCoeff() == 0.0);
+}
+
+namespace {
+
+// Specimens with the given outlines (ids s0, s1, ...), prepared as template-map targets.
+struct Collection {
+  std::vector<fdaqc::Specimen> specimens;
+  std::vector<fdaqc::PreparedShape> shapes;
+  explicit Collection(const std::vector<fdaqc::ClosedCurve>& outlines) {
+    specimens.resize(outlines.size());
+    for (size_t i = 0; i < outlines.size(); ++i) {
+      specimens[i].id = "s" + std::to_string(i);
+      specimens[i].outline = outlines[i];
+    }
+    for (const fdaqc::Specimen& s : specimens)
+      shapes.push_back(fdaqc::prepare_target(s, kSamples, false));
+  }
+};
+
+}  // namespace
+
+TEST_CASE("template maps of similar copies are conformal (mean |mu| about 0)", "[template]") {
+  Plugins plugins;
+  const Collection c({blob(0.2, 0.1, 400, 0.0, 0, 0.0, 1.0),
+                      blob(0.2, 0.1, 400, 0.0, 90, 1.2, 2.0, {4, 1}),
+                      blob(0.2, 0.1, 400, 0.0, 250, -2.0, 0.7, {-3, 0})});
+  const fdaqc::ResolvedPipeline& p = plugins.p;
+  const fdaqc::CollectionTemplate t =
+      fdaqc::build_template(c.shapes, *p.registrar, *p.mesher, *p.beltrami_solver, {});
+  const std::vector<fdaqc::TemplateMap> maps =
+      fdaqc::map_from_template(t, c.shapes, *p.overlap_corrector, *p.beltrami_solver, 1);
+  REQUIRE(maps.size() == 3);
+  for (const fdaqc::TemplateMap& m : maps) {
+    INFO("d_FDA " << m.d_fda << " d_QC " << m.d_qc);
+    CHECK(m.map.mu.size() == t.shape.mesh.mesh.n_faces());
+    // The registrar's floor for one shape sampled at two start points (100 samples): ~1.3e-3.
+    CHECK(m.d_fda < 5e-3);
+    CHECK(m.d_qc < 0.01);
+    CHECK(m.map.bijective());
+  }
+}
+
+TEST_CASE("a family varying along one mode has one dominant principal component", "[template]") {
+  Plugins plugins;
+  std::vector<fdaqc::ClosedCurve> outlines;
+  for (int k = 0; k < 7; ++k)
+    outlines.push_back(blob(0.03 * k, 0.1, 400, 0.0, 13 * k, 0.3 * k, 1.0 + 0.1 * k));
+  const Collection c(outlines);
+  const fdaqc::ResolvedPipeline& p = plugins.p;
+  const fdaqc::CollectionTemplate t =
+      fdaqc::build_template(c.shapes, *p.registrar, *p.mesher, *p.beltrami_solver, {});
+  const std::vector<fdaqc::TemplateMap> maps =
+      fdaqc::map_from_template(t, c.shapes, *p.overlap_corrector, *p.beltrami_solver, 2);
+  const fdaqc::Morphospace space = fdaqc::build_morphospace(t, maps, {});
+  INFO("boundary PC1 " << space.boundary.ratio(0) << " interior PC1 " << space.interior.ratio(0)
+                       << " joint PC1 " << space.joint.ratio(0));
+  CHECK(space.boundary.ratio(0) >= 0.95);
+  CHECK(space.interior.ratio(0) >= 0.95);
+  CHECK(space.joint.ratio(0) >= 0.95);
+  // PC1 scores are monotone in the mode parameter (up to the sign of the component).
+  const Eigen::VectorXd s = space.joint.scores.col(0);
+  const double sign = s(6) > s(0) ? 1.0 : -1.0;
+  for (int k = 1; k < 7; ++k) CHECK(sign * s(k) > sign * s(k - 1));
+  // The mean moved by 0 sd is the template itself.
+  fdaqc::LbsSystems systems = fdaqc::make_lbs_systems(t.shape, *p.beltrami_solver);
+  const fdaqc::ReconstructedShape r0 =
+      fdaqc::reconstruct_shape(t, fdaqc::along_component(space, 0, 0.0), systems);
+  CHECK(r0.status == fdaqc::Status::kSuccess);
+}
+
+TEST_CASE("principal components of a known matrix", "[template]") {
+  // Points on a line through (1, 2) along (3, 4)/5 plus nothing else: one component, the line.
+  Eigen::MatrixXd x(4, 2);
+  for (int i = 0; i < 4; ++i) x.row(i) << 1 + 0.6 * (i - 1.5), 2 + 0.8 * (i - 1.5);
+  const fdaqc::Pca p = fdaqc::principal_components(x, 5);
+  REQUIRE(p.variance.size() == 1);
+  CHECK(p.ratio(0) == Approx(1.0));
+  CHECK(std::abs(p.loadings(0, 0)) == Approx(0.6));
+  CHECK(std::abs(p.loadings(1, 0)) == Approx(0.8));
+  CHECK(p.variance(0) == Approx((1.5 * 1.5 * 2 + 0.5 * 0.5 * 2) / 3.0));
+  CHECK_THROWS_AS(fdaqc::principal_components(Eigen::MatrixXd(1, 3), 2), fdaqc::InputError);
+}

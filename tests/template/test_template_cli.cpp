@@ -1,0 +1,100 @@
+// `fdaqc template` and `task: template` end to end on 9 shipped Kew leaves (3 species × 3).
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "test_support.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// 3 leaves of each of 3 species, with absolute image paths.
+fs::path small_manifest(const fs::path& dir) {
+  const fs::path src = fdaqc::test::source_path("data/kew_leaves/manifest.csv");
+  std::ifstream in(src);
+  std::string header, line;
+  std::getline(in, header);
+  std::ostringstream out;
+  out << header << "\n";
+  int kept = 0;
+  for (int row = 0; std::getline(in, line); ++row) {
+    // Rows 0-3 Acer palmatum, 4-7 Acer rubrum, 8-11 Betula: the first three of each.
+    if (row >= 12 || row % 4 == 3) continue;
+    const size_t a = line.find(','), b = line.find(',', a + 1);
+    out << line.substr(0, a + 1) << (src.parent_path() / line.substr(a + 1, b - a - 1)).string()
+        << line.substr(b) << "\n";
+    ++kept;
+  }
+  REQUIRE(kept == 9);
+  fs::create_directories(dir);
+  std::ofstream(dir / "manifest.csv") << out.str();
+  return dir / "manifest.csv";
+}
+
+}  // namespace
+
+TEST_CASE("fdaqc template writes the mean, the maps, the morphospace and the figures",
+          "[e2e][template][cli]") {
+  fdaqc::test::TempDir dir("template-cli");
+  const fs::path manifest = small_manifest(dir.path() / "input");
+  const fs::path out = dir.path() / "run";
+  const auto r = fdaqc::test::run_cli(
+      "template configs/examples/kew_leaves_template.yaml --threads 2 --set dataset.n_samples=100 "
+      "--set template.groups=[] --set template.permutations=99 --set dataset.manifest=" +
+      manifest.string() + " --out " + out.string());
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  for (const char* f : {"mean_outline.csv",
+                        "karcher.csv",
+                        "karcher_state.csv",
+                        "template_mesh.ply",
+                        "specimens.csv",
+                        "mu.csv",
+                        "scores.csv",
+                        "scores_boundary.csv",
+                        "scores_interior.csv",
+                        "variance.csv",
+                        "loadings_joint.csv",
+                        "d_template.csv",
+                        "statistics.csv",
+                        "group_means.csv",
+                        "group_morph/summary.json",
+                        "figures/mean_shape.png",
+                        "figures/morphospace.png",
+                        "figures/pc_deformations.png",
+                        "figures/group_growth.png",
+                        "summary.json",
+                        "provenance.json",
+                        "config.resolved.yaml"})
+    CHECK(fs::exists(out / f));
+  std::ifstream sj(out / "summary.json");
+  const auto j = nlohmann::json::parse(sj);
+  CHECK(j["specimens"] == 9);
+  CHECK(j["karcher"]["status"] != "max_iterations");
+  // The mean outline has one row per boundary sample.
+  std::ifstream mo(out / "mean_outline.csv");
+  std::string line;
+  int rows = -1;
+  while (std::getline(mo, line)) ++rows;
+  CHECK(rows == 100);
+  // 9 specimens: at most 8 components, and the ratios of a PCA sum to at most 1.
+  double sum = 0.0;
+  for (double x : j["variance_ratio"]["joint"]) sum += x;
+  CHECK(sum <= 1.0 + 1e-9);
+  CHECK(j["variance_ratio"]["joint"].size() <= 8);
+}
+
+TEST_CASE("fdaqc template refuses a group label no specimen has", "[e2e][template][cli]") {
+  fdaqc::test::TempDir dir("template-cli");
+  const fs::path manifest = small_manifest(dir.path() / "input");
+  const auto r = fdaqc::test::run_cli(
+      "template configs/examples/kew_leaves_template.yaml --set template.groups=[A,Nope] "
+      "--set dataset.manifest=" +
+      manifest.string() + " --out " + (dir.path() / "run").string());
+  CHECK(r.exit_code == 1);
+  CHECK_THAT(r.output, Catch::Contains("template.groups: no specimen has the label 'A'"));
+}
