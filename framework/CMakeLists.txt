@@ -102,7 +102,7 @@ endif()
 fdaqc_add_module(template
   SOURCES karcher_mean.cpp morphospace.cpp template_maps.cpp template_run.cpp
   PUBLIC config core curve interfaces pipeline Eigen3::Eigen
-  PRIVATE analysis io mesh morph viz nlohmann_json::nlohmann_json)
+  PRIVATE analysis io mesh morph viz nlohmann_json::nlohmann_json Threads::Threads)
 
 # Everything at once, for plugins, the CLI, benchmarks and tests.
 add_library(fdaqc_framework INTERFACE)

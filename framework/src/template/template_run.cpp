@@ -583,9 +583,15 @@ TemplateSummary run_template(const LoadedConfig& loaded, const ResolvedPipeline&
       }
       Points2 xy(n, 2);
       for (int i = 0; i < n; ++i) xy.row(i) << space.joint.scores(i, 0), space.joint.scores(i, 1);
-      std::vector<std::string> names;
-      for (const Group& g : groups) names.push_back(g.label);
-      viz::scatter_by_category(s, xy, label_codes, label_codes, names, {}, "label", "", 8.0);
+      for (size_t g = 0; g < groups.size(); ++g) {
+        const int code = label_codes[groups[g].members[0]];
+        Points2 pts(static_cast<Eigen::Index>(groups[g].members.size()), 2);
+        for (size_t k = 0; k < groups[g].members.size(); ++k)
+          pts.row(static_cast<Eigen::Index>(k)) = xy.row(groups[g].members[k]);
+        s.points(pts, viz::category_marker_style(code, viz::category_color(code), 8.0),
+                 groups[g].label);
+      }
+      s.set_legend(viz::LegendPosition::OutsideRight);
       const double sd1 = std::sqrt(space.joint.variance(0)),
                    sd2 = std::sqrt(space.joint.variance(1));
       s.vline(-2 * sd1).vline(2 * sd1).hline(-2 * sd2).hline(2 * sd2);
@@ -630,6 +636,7 @@ TemplateSummary run_template(const LoadedConfig& loaded, const ResolvedPipeline&
                                           .title = "deformation along the principal components: "
                                                    "log₂ area change from the mean"}));
       std::vector<Eigen::VectorXd> fields;
+      std::vector<double> magnitudes;
       double range = 0.0;
       for (int pc = 0; pc < rows; ++pc)
         for (int e = 0; e < 2; ++e) {
@@ -639,9 +646,17 @@ TemplateSummary run_template(const LoadedConfig& loaded, const ResolvedPipeline&
                                              : std::numeric_limits<double>::quiet_NaN();
           });
           for (Eigen::Index f = 0; f < l.size(); ++f)
-            if (std::isfinite(l(f))) range = std::max(range, std::abs(l(f)));
+            if (std::isfinite(l(f))) magnitudes.push_back(std::abs(l(f)));
           fields.push_back(l);
         }
+      // One symmetric scale: the 99th percentile of |log2 Δ_A| (a few sliver faces at the
+      // boundary would otherwise wash out the field), values beyond it extend.
+      if (!magnitudes.empty()) {
+        const size_t q = static_cast<size_t>(0.99 * static_cast<double>(magnitudes.size() - 1));
+        std::nth_element(magnitudes.begin(), magnitudes.begin() + static_cast<long>(q),
+                         magnitudes.end());
+        range = magnitudes[q];
+      }
       range = std::max(range, 1e-3);
       const viz::ColorScale scale =
           viz::ColorScale::centered(0.0, range, viz::colormap_by_name(fc.diverging));
@@ -659,7 +674,7 @@ TemplateSummary run_template(const LoadedConfig& loaded, const ResolvedPipeline&
           p.outline(ends[pc][e].boundary, {.color = viz::colors::black, .width = 1.5});
         }
       fig.share_bounds();
-      fig.colorbar(scale, "log₂ Δ_A", viz::Extend::Neither);
+      fig.colorbar(scale, "log₂ Δ_A (area change from the mean)", viz::Extend::Both);
       fig.save_formats(folder.file("figures/pc_deformations"), fc.formats);
     }
   }
