@@ -247,7 +247,11 @@ KarcherMean karcher_mean(const std::vector<SrvfCurve>& shapes, const CurveRegist
     ClosedCurve polygon{mean.preshape.points};
     mean = prepare_srvf_curve(polygon, samples);
     round(mean, shots, average, cost);
-    result.gradient_history.push_back(norm(average));
+    std::vector<Points2> v;
+    for (const ShootingVector& sv : shots) v.push_back(sv.velocity);
+    Points2 horizontal = Points2::Zero(samples, 2);
+    for (const Points2& h : horizontal_parts(mean.q, v, samples / 4)) horizontal += h / n;
+    result.gradient_history.push_back(norm(horizontal));
     if (options.on_round) options.on_round(result.iterations, result.gradient_history.back(), mean);
   }
   result.mean = std::move(mean);

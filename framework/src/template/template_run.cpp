@@ -284,11 +284,24 @@ TemplateSummary run_template(const LoadedConfig& loaded, const ResolvedPipeline&
       throw InputError(state.string() + ": " + std::to_string(k.start.rows()) +
                        " points, the config has dataset.n_samples " +
                        std::to_string(c.dataset.n_samples));
-    folder.log("resume: the Karcher mean continues from karcher_state.csv");
+    const std::filesystem::path done = folder.path() / "karcher_state.json";
+    if (std::filesystem::exists(done)) {
+      std::ifstream in(done);
+      try {
+        k.iterations_done = nlohmann::json::parse(in).at("iterations").get<int>();
+      } catch (const std::exception& e) {
+        throw IOError(done.string() + ": not a Karcher state (" + e.what() + ")");
+      }
+    }
+    folder.log("resume: the Karcher mean continues from karcher_state.csv after " +
+               std::to_string(k.iterations_done) + " updates");
   }
   k.on_round = [&](int iterations, double g, const SrvfCurve& mean) {
     karcher_log << rounds++ << "," << iterations << "," << num(g) << "\n";
     write_file_atomic(state, points_csv(mean.preshape.points));
+    write_file_atomic(
+        folder.path() / "karcher_state.json",
+        nlohmann::json{{"iterations", iterations}, {"gradient_norm", g}}.dump() + "\n");
     folder.log("Karcher mean: " + std::to_string(iterations) + " updates, gradient norm " + num(g));
     std::cerr << "fdaqc: Karcher mean: " << iterations << " updates, |grad| " << num(g) << "\n";
     if (stop_requested())

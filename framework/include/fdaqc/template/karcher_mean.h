@@ -95,6 +95,14 @@ Points2 smoothed_targets(const RegistrationResult& registration, const SrvfCurve
 ShootingVector shoot(const SrvfCurve& mean, const SrvfCurve& shape, const CurveRegistrar& registrar,
                      int smoothing = 0);
 
+/// The horizontal part of tangent vectors at the mean q̄ (#N by 2 cells, unit length): each v
+/// minus its least-squares projection onto the vertical directions of the orbit of q̄ — the
+/// re-parameterisations δq = q̄' f + ½ q̄ f' for f = 1, cos 2πkt, sin 2πkt (k = 1..modes), and
+/// the rotation J q̄. A registration on a discrete grid leaves some mismatch of parameterisation
+/// in every shooting vector; it is not shape and would show as spurious components.
+std::vector<Points2> horizontal_parts(const Points2& mean_q, const std::vector<Points2>& v,
+                                      int modes);
+
 /// The Karcher mean of `shapes` (≥ 1, all the same sample count ≥ 16, from prepare_srvf_curve()).
 /// Throws InputError for an empty collection, different sample counts or bad options;
 /// SolverError if a closure projection fails. Deterministic: the same result for any `threads`.

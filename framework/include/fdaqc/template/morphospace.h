@@ -37,13 +37,7 @@ struct Pca {
 /// above 1e-12·total. Throws InputError for n < 2 or a non-finite entry.
 Pca principal_components(const Eigen::MatrixXd& x, int max_components);
 
-/// The horizontal part of tangent vectors at the mean q̄ (#N by 2 cells, unit length): each v
-/// minus its least-squares projection onto the vertical directions of the orbit of q̄ — the
-/// re-parameterisations δq = q̄' f + ½ q̄ f' for f = 1, cos 2πkt, sin 2πkt (k = 1..modes), and
-/// the rotation J q̄. A registration on a discrete grid leaves some mismatch of parameterisation
-/// in every shooting vector; it is not shape and would show as spurious components.
-std::vector<Points2> horizontal_parts(const Points2& mean_q, const std::vector<Points2>& v,
-                                      int modes);
+/// horizontal_parts() is declared in template/karcher_mean.h.
 
 struct MorphospaceOptions {
   double beta = 0.5;        ///< boundary weight of the joint PCA, in [0, 1]
