@@ -7,6 +7,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -200,6 +201,34 @@ TEST_CASE("fdaqc map and an analysis honour the boundary landmarks", "[e2e][boun
   std::string all((std::istreambuf_iterator<char>(pairs)), std::istreambuf_iterator<char>());
   CHECK_THAT(all, !Contains(",error,"));
   CHECK(std::count(all.begin(), all.end(), '\n') == 7);  // header + 6 ordered pairs
+
+  // The analysis registers through the constraints in both directions (ced1 -> jeya1 is
+  // registered, jeya1 -> ced1 derived from it): both carry the constrained distance that
+  // `fdaqc register` gives, which differs from the unconstrained one.
+  const auto registered = [&](const std::string& extra) {
+    const auto reg = run_cli("register " + kHearts + "#ced1 " + kHearts +
+                             "#jeya1 --set dataset.n_samples=64" + extra + " --json");
+    INFO(reg.output);
+    REQUIRE(reg.exit_code == 0);
+    return from_json(reg.output).distance;
+  };
+  const double constrained = registered(kOn), free = registered("");
+  CHECK(std::abs(constrained - free) > 1e-3);
+  std::map<std::pair<int, int>, double> d_fda;
+  {
+    std::istringstream rows(all);
+    std::string line;
+    std::getline(rows, line);  // i,j,source,target,d_fda,...
+    while (std::getline(rows, line)) {
+      std::vector<std::string> f;
+      std::istringstream ls(line);
+      for (std::string x; std::getline(ls, x, ',');) f.push_back(x);
+      REQUIRE(f.size() > 4);
+      d_fda[{std::stoi(f[0]), std::stoi(f[1])}] = std::stod(f[4]);
+    }
+  }
+  CHECK(std::abs(d_fda.at({0, 2}) - constrained) < 1e-9);
+  CHECK(std::abs(d_fda.at({2, 0}) - constrained) < 1e-9);
 }
 
 TEST_CASE("bad boundary landmarks are one clear error each", "[e2e][boundary_landmarks]") {

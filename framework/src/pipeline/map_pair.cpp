@@ -139,17 +139,21 @@ LbsSystems make_lbs_systems(const PreparedShape& source, const BeltramiSolver& s
                     source.mesh.mesh.landmark_vertices);
 }
 
+RegistrationResult register_prepared(const PreparedShape& source, const PreparedShape& target,
+                                     const CurveRegistrar& registrar) {
+  // Without boundary landmarks the specimens are not looked at (only named in errors).
+  if (source.boundary_landmarks.empty() && target.boundary_landmarks.empty())
+    return registrar.register_pair(source.curve, target.curve);
+  return register_specimens(registrar, *source.specimen, source.curve, source.boundary_landmarks,
+                            *target.specimen, target.curve, target.boundary_landmarks);
+}
+
 PairMapping map_pair(const PreparedShape& source, const PreparedShape& target,
                      const CurveRegistrar& registrar, const OverlapCorrector& corrector,
                      LbsSystems& systems) {
   PairMapping out;
   auto start = std::chrono::steady_clock::now();
-  // Without boundary landmarks the specimens are not looked at (only named in errors).
-  out.registration =
-      source.boundary_landmarks.empty() && target.boundary_landmarks.empty()
-          ? registrar.register_pair(source.curve, target.curve)
-          : register_specimens(registrar, *source.specimen, source.curve, source.boundary_landmarks,
-                               *target.specimen, target.curve, target.boundary_landmarks);
+  out.registration = register_prepared(source, target, registrar);
   out.timings.registration_ms = ms_since(start);
   if (!std::isfinite(out.registration.distance))
     throw SolverError("registration of '" + source.specimen->id + "' onto '" + target.specimen->id +

@@ -260,8 +260,10 @@ RegistrationResult PairMapper::registration(int i, int j) const {
   const int a = std::min(i, j), b = std::max(i, j);
   // The only place the pairwise run registers a pair (both engines, every direction).
   auto compute = [&] {
-    return pipeline_.registrar->register_pair(shapes_.at(static_cast<size_t>(a)).curve,
-                                              shapes_.at(static_cast<size_t>(b)).curve);
+    // Through the boundary landmarks when there are any: the inverse of a constrained
+    // registration passes through the same landmark pairs, swapped.
+    return register_prepared(shapes_.at(static_cast<size_t>(a)), shapes_.at(static_cast<size_t>(b)),
+                             *pipeline_.registrar);
   };
   const RegistrationResult forward = cache_->get(a, b, i < j ? 0 : 1, compute);
   return i < j ? forward : invert_registration(forward);

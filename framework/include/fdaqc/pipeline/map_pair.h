@@ -68,6 +68,12 @@ struct PairMapping {
   PairTimings timings;
 };
 
+/// Registers two prepared shapes with `registrar`, through their boundary landmarks when they
+/// have any (register_specimens), unconstrained otherwise: the one registration call of
+/// map_pair() and of the pairwise run. Throws InputError for unequal landmark counts.
+RegistrationResult register_prepared(const PreparedShape& source, const PreparedShape& target,
+                                     const CurveRegistrar& registrar);
+
 /// Registers and maps source → target. `systems` must be built on source.mesh with its boundary
 /// and landmark vertices (see make_lbs_systems) and may be reused for every target.
 PairMapping map_pair(const PreparedShape& source, const PreparedShape& target,
