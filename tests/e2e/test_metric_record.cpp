@@ -58,7 +58,7 @@ TEST_CASE("a metric plugin is shown, fused and ablated by name", "[e2e][metric]"
   // An ablation tabulates it as a column, with the value the map printed.
   {
     std::ofstream a(tmp.path() / "ablation.yaml");
-    a << "base: map.yaml\ngrid:\n  overlap_corrector.type: [truncate_smooth, none]\n"
+    a << "base: map.yaml\ngrid:\n  overlap_corrector.type: [laplacian_smooth, none]\n"
       << "metrics: [d_qc, area_change, flipped_faces]\nplot: {metric: area_change}\n";
   }
   r = run_cli("ablate '" + (tmp.path() / "ablation.yaml").string() + "' --threads 1 --out '" +

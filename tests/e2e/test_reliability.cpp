@@ -395,13 +395,19 @@ TEST_CASE("coordinates far from the origin do not fool area, orientation or regi
 TEST_CASE("degenerate outlines are named with the specimen", "[e2e][reliability]") {
   fdaqc::test::TempDir tmp("reliability-degenerate");
   const auto c0 = circle_csv(tmp.path(), "c0.csv", 0.0);
-  // 1000:1 is a valid outline but too thin for 200 samples: its mesh has no interior vertex.
+  // 1000:1 is a valid outline but too thin for 200 samples: with the uniform mesh
+  // (narrow_width 0) its mesh has no interior vertex.
   const auto thin = rectangle_csv(tmp.path(), "thin.csv", 1000.0, 1.0);
-  auto r = run_cli("map " + q(thin) + " " + q(c0) + " --out " + q(tmp.path() / "a"));
+  auto r = run_cli("map " + q(thin) + " " + q(c0) + " --set mesher.params.narrow_width=0 --out " +
+                   q(tmp.path() / "a"));
   INFO(r.output);
   CHECK(r.exit_code == 1);
   CHECK_THAT(r.output, Catch::Matchers::Contains("specimen 'thin': the outline is too thin"));
   CHECK_THAT(r.output, !Catch::Matchers::Contains("LbsAssembly"));
+  // The default mesh puts a row of free vertices along narrow parts, so it maps.
+  r = run_cli("map " + q(thin) + " " + q(c0) + " --out " + q(tmp.path() / "a2"));
+  INFO(r.output);
+  CHECK(r.exit_code == 0);
   const auto sliver = rectangle_csv(tmp.path(), "sliver.csv", 1e6, 1.0);
   r = run_cli("map " + q(sliver) + " " + q(c0) + " --out " + q(tmp.path() / "b"));
   CHECK(r.exit_code == 1);
