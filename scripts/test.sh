@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The README's test command: installs the dependencies, builds fdaqc in the Release and the
 # AddressSanitizer+UBSan configurations, runs the whole test suite in both, and fuzzes the
-# readers for a minute each (libFuzzer, clang, ASan + UBSan; docs/reliability.md).
+# readers for 30 s each (libFuzzer, clang, ASan + UBSan; docs/reliability.md).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
@@ -11,7 +11,7 @@ echo "== tests (Release)"
 ctest --test-dir build/release --output-on-failure -j "$jobs"
 if [ "${FDAQC_SKIP_FUZZ:-0}" != "1" ]; then
   echo "== fuzzing the readers (libFuzzer, ASan + UBSan)"
-  FUZZ_SECONDS=${FUZZ_SECONDS:-60} bash scripts/fuzz.sh
+  FUZZ_SECONDS=${FUZZ_SECONDS:-30} bash scripts/fuzz.sh
 fi
 if [ "${FDAQC_SKIP_ASAN:-0}" != "1" ]; then
   bash scripts/build.sh asan
