@@ -4,7 +4,9 @@
 // (docs/extending.md); any change of a corrector's μ-update, of the shared loop or of its
 // stopping rules changes a branch, an iteration count, a flipped count or d_QC here. They run on
 // the uniform mesh and without the early infeasibility test (both added later, both off in the
-// paper's algorithm); test_feasibility.cpp covers the test itself.
+// paper's algorithm); test_feasibility.cpp covers the test itself. Tagged [slow]: under the
+// sanitizers they take over a minute each and run the same corrector code as the [overlap]
+// conformance cases on small meshes, so the sanitizer pass leaves them to the Release pass.
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <map>
@@ -95,7 +97,7 @@ void check_case(const Case& c, const std::vector<Expected>& expected) {
 }  // namespace
 
 TEST_CASE("the shipped correctors reproduce their stored results on folding bee wing pairs",
-          "[e2e][overlap]") {
+          "[e2e][overlap][slow]") {
   // Needs 17 truncate_smooth iterations (configs/experiments/ablation_bee_wing_correctors.yaml).
   check_case(
       {"AT-0001-031-003682-L", "AT-0003-066-003677-L", true},
@@ -123,7 +125,7 @@ TEST_CASE("the shipped correctors reproduce their stored results on folding bee 
 }
 
 TEST_CASE("the shipped correctors reproduce their stored results on folding Kew leaf pairs",
-          "[e2e][overlap]") {
+          "[e2e][overlap][slow]") {
   // A lobed maple onto a birch: truncate_smooth stays at its cap, laplacian_smooth untangles.
   check_case(
       {"Acer_Palmatum_27", "Betula_Pendula_339", false},
