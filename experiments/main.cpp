@@ -4,8 +4,8 @@
 #include "commands.h"
 #include "fdaqc/core/errors.h"
 #include "fdaqc/core/text.h"
-#include "fdaqc/pipeline/interrupt.h"
 #include "fdaqc/mpi/engine.h"
+#include "fdaqc/pipeline/interrupt.h"
 #include "run_support.h"
 
 int main(int argc, char** argv) {

@@ -140,10 +140,9 @@ std::filesystem::path execute_run(const LoadedConfig& loaded_in, const RunReques
     } else if (task == "template") {
       const TemplateSummary t = run_template(loaded, pipeline, threads, request.resume, folder);
       std::cout << "template of " << t.specimens << " specimens: " << t.iterations
-                << " Karcher updates (" << t.karcher_status
-                << ", |grad| " << t.gradient_norm << "), mean d_FDA " << t.mean_d_fda
-                << ", mean d_QC " << t.mean_d_qc << ", joint PC1 " << 100 * t.joint_pc1_ratio
-                << " %, " << t.total_seconds << " s\n";
+                << " Karcher updates (" << t.karcher_status << ", |grad| " << t.gradient_norm
+                << "), mean d_FDA " << t.mean_d_fda << ", mean d_QC " << t.mean_d_qc
+                << ", joint PC1 " << 100 * t.joint_pc1_ratio << " %, " << t.total_seconds << " s\n";
     } else {
       throw ConfigError(loaded.file + ": task '" + task + "' is not available yet");
     }

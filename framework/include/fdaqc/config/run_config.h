@@ -143,7 +143,8 @@ struct TemplateTaskOptions {
   double beta = 0.5;        ///< boundary weight of the joint PCA (paper's β)
   int components = 10;      ///< principal components kept
   int permutations = 999;   ///< PERMANOVA on the template dissimilarity (0 = none)
-  std::vector<std::string> groups;  ///< two labels for the group-mean morph (empty = the two largest)
+  std::vector<std::string>
+      groups;           ///< two labels for the group-mean morph (empty = the two largest)
   std::string compare;  ///< all-pairs D matrix CSV of an analyze run (rank correlation); optional
   bool figures = true;
   template <class V>
@@ -152,7 +153,8 @@ struct TemplateTaskOptions {
             config::Range{0, 10000});
     v.field("tolerance", tolerance, "Karcher mean: gradient norm at which it stops (rad)",
             config::Range{1e-12, 1});
-    v.field("step", step, "Karcher mean: step of the exponential-map update", config::Range{1e-6, 1});
+    v.field("step", step, "Karcher mean: step of the exponential-map update",
+            config::Range{1e-6, 1});
     v.field("beta", beta, "boundary weight of the joint PCA", config::Range{0, 1});
     v.field("components", components, "principal components kept", config::Range{1, 1000});
     v.field("permutations", permutations, "PERMANOVA permutations (0 = no test)",

@@ -114,10 +114,10 @@ struct DatasetOptions {
   std::string mixed_units = "error";
   // Set by the run config (dataset.outline, dataset.label_column, dataset.use_landmarks), not
   // under dataset.loading:
-  OutlineFromLandmarks outline;        ///< outline from landmark indices
+  OutlineFromLandmarks outline;                ///< outline from landmark indices
   BoundaryLandmarkOptions boundary_landmarks;  ///< landmarks on the outline
-  std::string label_column = "label";  ///< the manifest column that is the group label
-  bool use_landmarks = true;           ///< false: landmarks are neither read nor checked
+  std::string label_column = "label";          ///< the manifest column that is the group label
+  bool use_landmarks = true;                   ///< false: landmarks are neither read nor checked
 
   template <class V>
   void visit(V& v) {
