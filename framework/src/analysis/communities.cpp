@@ -1,7 +1,9 @@
 #include "fdaqc/analysis/communities.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <numeric>
 
@@ -95,6 +97,151 @@ Eigen::VectorXd erdos(const std::vector<std::vector<Edge>>& adj, const std::vect
   return eps;
 }
 
+// Erdős numbers for many roots at once: the same Jacobi iteration as erdos(), run for kLanes
+// roots side by side so that one pass over a node's edges serves kLanes roots (the divisions
+// of different roots are independent and go to SIMD lanes). Every lane does exactly the
+// scalar arithmetic of erdos() in the same order (w / (ε_k + 1/w), summed over the edges in
+// adjacency order; 1/w is computed once per edge, the same value erdos() computes each
+// time), and a lane stops when its own root converges, so each root's numbers and sweep count
+// are bit-identical to erdos() for that root (tested).
+constexpr int kLanes = 8;
+
+struct FlatGraph {
+  std::vector<int> start, to;  // CSR: edges of node j are [start[j], start[j + 1])
+  std::vector<double> w, inv_w;
+  std::vector<double> strength;
+};
+
+FlatGraph flatten(const std::vector<std::vector<Edge>>& adj) {
+  FlatGraph g;
+  const int n = int(adj.size());
+  g.start.assign(n + 1, 0);
+  g.strength.assign(n, 0.0);
+  for (int j = 0; j < n; ++j) {
+    g.start[j + 1] = g.start[j] + int(adj[j].size());
+    for (const auto& e : adj[j]) {
+      g.to.push_back(e.to);
+      g.w.push_back(e.w);
+      g.inv_w.push_back(1.0 / e.w);
+      g.strength[j] += e.w;  // the order of erdos()
+    }
+  }
+  return g;
+}
+
+// ε for the roots roots[0..count) (count ≤ kLanes); eps_to[root] receives the numbers.
+// Lane l of node j lives at [j * kLanes + l]; the inner loops over the lanes vectorise.
+__attribute__((target_clones("avx2", "default"))) void erdos_lanes(
+    const FlatGraph& g, const std::vector<int>& comp, const int* roots, int count,
+    const GenOptions& o, std::vector<Eigen::VectorXd>& eps_to, int* sweeps_out,
+    bool* converged_out) {
+  const int n = int(comp.size());
+  const double inf = std::numeric_limits<double>::infinity();
+  const size_t size = static_cast<size_t>(n) * kLanes;
+  std::vector<double> eps(size), next(size);
+  // update[j * kLanes + l]: node j is updated for lane l (a running lane, not its root, in its
+  // root's component); a lane that stops clears its flags, so its numbers stay as they are.
+  std::vector<char> update(size);
+  for (int j = 0; j < n; ++j)
+    for (int l = 0; l < kLanes; ++l) {
+      const bool lane = l < count;
+      const int root = lane ? roots[l] : -1;
+      eps[j * kLanes + l] = !lane ? 1.0 : (j == root ? 0.0 : (comp[j] == comp[root] ? 1.0 : inf));
+      update[j * kLanes + l] = lane && j != root && comp[j] == comp[root];
+    }
+  std::array<int, kLanes> sweeps{};
+  std::array<bool, kLanes> done{}, running{};
+  for (int l = 0; l < count; ++l) running[l] = true;
+  int left = count;
+  // GCC vector types (4 doubles; two of them per node): explicit, because the compiler does
+  // not vectorise the lane loop on its own. Element-wise IEEE operations, as in erdos().
+  typedef double V4 __attribute__((vector_size(32)));
+  typedef long long M4 __attribute__((vector_size(32)));
+  std::vector<long long> mask(size);
+  while (left > 0) {
+    for (size_t k = 0; k < size; ++k) mask[k] = update[k] ? -1 : 0;
+    V4 change0 = {}, change1 = {};
+    for (int j = 0; j < n; ++j) {
+      V4 denom0 = {}, denom1 = {};
+      for (int e = g.start[j]; e < g.start[j + 1]; ++e) {
+        const double* ek = &eps[static_cast<size_t>(g.to[e]) * kLanes];
+        const double w = g.w[e], iw = g.inv_w[e];
+        V4 x0, x1;
+        std::memcpy(&x0, ek, sizeof x0);
+        std::memcpy(&x1, ek + 4, sizeof x1);
+        denom0 += w / (x0 + iw);
+        denom1 += w / (x1 + iw);
+      }
+      const size_t at = static_cast<size_t>(j) * kLanes;
+      const double sj = g.strength[j];
+      M4 u0, u1;
+      std::memcpy(&u0, &mask[at], sizeof u0);
+      std::memcpy(&u1, &mask[at + 4], sizeof u1);
+      V4 e0, e1;
+      std::memcpy(&e0, &eps[at], sizeof e0);
+      std::memcpy(&e1, &eps[at + 4], sizeof e1);
+      const V4 value0 = sj / denom0, value1 = sj / denom1;
+      const V4 n0 = u0 ? value0 : e0, n1 = u1 ? value1 : e1;
+      std::memcpy(&next[at], &n0, sizeof n0);
+      std::memcpy(&next[at + 4], &n1, sizeof n1);
+      // |value − ε| where updated, 0 elsewhere (ε may be +inf there: no inf − inf).
+      const V4 zero = {};
+      V4 d0 = value0 - e0, d1 = value1 - e1;
+      d0 = d0 < zero ? -d0 : d0;
+      d1 = d1 < zero ? -d1 : d1;
+      d0 = u0 ? d0 : zero;
+      d1 = u1 ? d1 : zero;
+      change0 = change0 > d0 ? change0 : d0;
+      change1 = change1 > d1 ? change1 : d1;
+    }
+    double change[kLanes];
+    std::memcpy(change, &change0, sizeof change0);
+    std::memcpy(change + 4, &change1, sizeof change1);
+    eps.swap(next);
+    for (int l = 0; l < count; ++l) {
+      if (!running[l]) continue;
+      ++sweeps[l];
+      const bool stop = change[l] < o.tolerance;
+      if (stop || sweeps[l] >= o.max_sweeps) {
+        done[l] = stop;
+        running[l] = false;
+        --left;
+        for (int j = 0; j < n; ++j) update[static_cast<size_t>(j) * kLanes + l] = 0;
+      }
+    }
+  }
+  for (int l = 0; l < count; ++l) {
+    Eigen::VectorXd& out = eps_to[roots[l]];
+    out.resize(n);
+    for (int j = 0; j < n; ++j) out[j] = eps[static_cast<size_t>(j) * kLanes + l];
+    sweeps_out[l] = sweeps[l];
+    converged_out[l] = done[l];
+  }
+}
+
+// Erdős numbers for every root with an edge (eps_to[m] stays empty for isolated m).
+std::vector<Eigen::VectorXd> erdos_all(const std::vector<std::vector<Edge>>& adj,
+                                       const std::vector<int>& comp, const GenOptions& o,
+                                       int* max_sweeps_used, int* unconverged) {
+  const int n = int(adj.size());
+  const FlatGraph g = flatten(adj);
+  std::vector<Eigen::VectorXd> eps_to(static_cast<size_t>(n));
+  std::vector<int> roots;
+  for (int m = 0; m < n; ++m)
+    if (!adj[m].empty()) roots.push_back(m);
+  for (size_t first = 0; first < roots.size(); first += kLanes) {
+    const int count = int(std::min<size_t>(kLanes, roots.size() - first));
+    int sweeps[kLanes];
+    bool converged[kLanes];
+    erdos_lanes(g, comp, roots.data() + first, count, o, eps_to, sweeps, converged);
+    for (int l = 0; l < count; ++l) {
+      *max_sweeps_used = std::max(*max_sweeps_used, sweeps[l]);
+      if (!converged[l]) ++*unconverged;
+    }
+  }
+  return eps_to;
+}
+
 // Fracture repair of the communities `label` (0-based, numbered by first member) of the graph
 // `adj`; returns canonical labels and counts the merges.
 std::vector<int> repair(const std::vector<std::vector<Edge>>& adj, std::vector<int> label,
@@ -162,6 +309,26 @@ Eigen::VectorXd generalized_erdos_numbers(const Eigen::MatrixXd& w, int root,
   return erdos(adj, components(adj), root, options, sweeps, nullptr);
 }
 
+Eigen::MatrixXd generalized_erdos_numbers_all(const Eigen::MatrixXd& w, const GenOptions& options,
+                                              int* max_sweeps_used) {
+  const auto adj = adjacency(w);
+  const auto comp = components(adj);
+  const Eigen::Index n = w.rows();
+  int used = 0, unconverged = 0;
+  const auto eps_to = erdos_all(adj, comp, options, &used, &unconverged);
+  Eigen::MatrixXd out(n, n);
+  for (Eigen::Index m = 0; m < n; ++m) {
+    if (eps_to[m].size() == n) {
+      out.row(m) = eps_to[m].transpose();
+    } else {
+      out.row(m).setConstant(std::numeric_limits<double>::infinity());
+      out(m, m) = 0.0;
+    }
+  }
+  if (max_sweeps_used) *max_sweeps_used = used;
+  return out;
+}
+
 GenCommunities gen_communities(const Eigen::MatrixXd& w, const GenOptions& options) {
   if (!(options.tolerance > 0) || options.max_sweeps < 1)
     throw InputError("gen_communities: tolerance must be > 0 and max_sweeps >= 1");
@@ -174,15 +341,8 @@ GenCommunities gen_communities(const Eigen::MatrixXd& w, const GenOptions& optio
   for (int j = 0; j < n; ++j) degree[j] = int(adj[j].size());
 
   // Erdős numbers for every root: eps_to[m](n) = ε_{n→m}, node n's number with m as the root.
-  std::vector<Eigen::VectorXd> eps_to(n);
-  for (int m = 0; m < n; ++m) {
-    if (adj[m].empty()) continue;
-    int sweeps = 0;
-    bool converged = false;
-    eps_to[m] = erdos(adj, comp, m, options, &sweeps, &converged);
-    r.max_sweeps_used = std::max(r.max_sweeps_used, sweeps);
-    if (!converged) ++r.unconverged_roots;
-  }
+  const std::vector<Eigen::VectorXd> eps_to =
+      erdos_all(adj, comp, options, &r.max_sweeps_used, &r.unconverged_roots);
 
   // Closest unpopular friend of every node (docs/analysis.md "GEN"): the candidates m of n are
   // ranked by ε_{n→m} (n's own Erdős number with m as the root), as the authors' code does.

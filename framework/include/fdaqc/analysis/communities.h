@@ -32,6 +32,14 @@ struct GenCommunities {
 Eigen::VectorXd generalized_erdos_numbers(const Eigen::MatrixXd& w, int root,
                                           const GenOptions& options, int* sweeps = nullptr);
 
+/// generalized_erdos_numbers() for every root at once: row m is ε_{·→m} with m as the root
+/// (#n by n; an isolated root has 0 at itself and +inf elsewhere). Several roots share each
+/// pass over the edges, with each root's arithmetic unchanged, so row m equals
+/// generalized_erdos_numbers(w, m, options) bit for bit. `max_sweeps_used` receives the largest
+/// sweep count. `w` as for gen_communities().
+Eigen::MatrixXd generalized_erdos_numbers_all(const Eigen::MatrixXd& w, const GenOptions& options,
+                                              int* max_sweeps_used = nullptr);
+
 /// GEN communities of the weighted undirected graph `w` (#n by n, symmetric, finite, ≥ 0;
 /// the diagonal is ignored; weights are doubles throughout, so 0.5 edges of a thresholded
 /// graph count as 0.5). Steps (docs/analysis.md "GEN", paper §3.3.2): ε for every root;
