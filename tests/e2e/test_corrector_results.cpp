@@ -2,7 +2,10 @@
 // folds (paper §3.1 overlap correction, docs/qc.md "Overlap correction"). The values were
 // recorded with the correction loop as it stood before the correctors became strategies
 // (docs/extending.md); any change of a corrector's μ-update, of the shared loop or of its
-// stopping rules changes a branch, an iteration count, a flipped count or d_QC here. They run on
+// stopping rules changes a branch, an iteration count, a flipped count or d_QC here. The two
+// "untangled" rows were re-recorded when the untangler's line search began its backtracking
+// from twice the last accepted step (qc/untangle.cpp): the same branches, iterations and
+// flipped counts, d_QC +3e-6 and +2.5e-3. They run on
 // the uniform mesh and without the early infeasibility test (both added later, both off in the
 // paper's algorithm); test_feasibility.cpp covers the test itself. Tagged [slow]: under the
 // sanitizers they take over a minute each and run the same corrector code as the [overlap]
@@ -118,8 +121,8 @@ TEST_CASE("the shipped correctors reproduce their stored results on folding bee 
            0.91159981110711163, -521.42822704102866},
           {"truncate_only", "fallback_soft_landmarks", 100, 102, 3, 0.20940809775408142,
            1.0156698681345455, -249.25724940926435},
-          {"laplacian_smooth", "untangled", 14, 16, 0, 0.26128753349750894, 0.98249993782650469,
-           -363.5436238147376},
+          {"laplacian_smooth", "untangled", 14, 16, 0, 0.26128426674425109, 0.98249993782650469,
+           -363.55473871820544},
           {"none", "none", 0, 1, 34, 0.21413391855686864, 64.920093782023571, -116.62839589976545},
       });
 }
@@ -134,8 +137,8 @@ TEST_CASE("the shipped correctors reproduce their stored results on folding Kew 
            -170.63433210977598},
           {"truncate_only", "corrected", 15, 16, 0, 0.52016427087736661, 0.9999949732893918,
            -186.02322564230681},
-          {"laplacian_smooth", "untangled", 6, 8, 0, 0.51563108631904431, 0.985346290097597,
-           -172.07068528006621},
+          {"laplacian_smooth", "untangled", 6, 8, 0, 0.51811394808735223, 0.99755052775412312,
+           -175.50583202808892},
           {"none", "none", 0, 1, 10, 0.52175465632963913, 1.347997176795324, -186.79298630332408},
       });
   // laplacian_smooth stalls with flips left (no landmarks to relax: cap).

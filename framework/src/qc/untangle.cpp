@@ -69,10 +69,14 @@ double star_energy(const std::vector<StarFace>& star, const Vec2& p, double delt
 Vec2 descend(const std::vector<StarFace>& faces, const Vec2& p0, double scale, double delta) {
   Vec2 p = p0, g;
   double energy = star_energy(faces, p, delta, &g);
+  // Trial displacement: half the star's size at first, then twice the last accepted one, so
+  // the backtracking does not start from the star's size at every step. A vertex that moved
+  // less than 1e-3 of its star's size is left for the next sweep.
+  double trial = 0.5 * scale;
   for (int it = 0; it < 20 && std::isfinite(energy); ++it) {
     const double gn = g.norm();
     if (!(gn > 0.0) || !std::isfinite(gn)) break;
-    double step = 0.5 * scale / gn;
+    double step = trial / gn;
     bool moved = false;
     for (int ls = 0; ls < 20; ++ls, step *= 0.5) {
       const Vec2 q = p - step * g;
@@ -85,9 +89,21 @@ Vec2 descend(const std::vector<StarFace>& faces, const Vec2& p0, double scale, d
       }
     }
     if (!moved) break;
+    const double displacement = step * gn;
+    if (displacement < 1e-3 * scale) break;
+    trial = std::min(0.5 * scale, 2.0 * displacement);
   }
   return p;
 }
+
+// What a free vertex's star looks like in the source mesh, seen from the vertex (fixed during
+// one untangle_flipped_faces() call, so computed once per vertex).
+struct StarGeometry {
+  int b = 0, c = 0;  // the other two corners, in the face's CCW order after the vertex
+  Eigen::Matrix2d s_inv;
+  Vec2 w;
+  double weight = 0.0;
+};
 
 // The state of one untangle_flipped_faces() call: the mesh's vertex stars, which vertices are
 // fixed, the source areas, and the map being untangled.
@@ -105,6 +121,7 @@ class Untangler {
       if (v >= 0 && v < nv) is_fixed_[static_cast<size_t>(v)] = 1;
     source_area_ = signed_face_areas(mesh.vertices, F_);
     ring_of_.assign(static_cast<size_t>(nv), -1);
+    geometry_.resize(static_cast<size_t>(nv));
   }
 
   bool is_bad(Eigen::Index t) const {
@@ -140,26 +157,21 @@ class Untangler {
   }
 
   // Moves the free vertex v downhill on its star's untangling energy.
-  void relax(int v, double delta, std::vector<StarFace>& faces) const {
+  void relax(int v, double delta, std::vector<StarFace>& faces) {
     if (is_fixed_[static_cast<size_t>(v)]) return;
-    faces.clear();
+    const std::vector<StarGeometry>& geometry = star_geometry(v);
+    faces.resize(geometry.size());
     double scale = 0.0;
     const Vec2 p0 = mapped_.row(v).transpose();
-    for (int t : star_[static_cast<size_t>(v)]) {
-      int k = 0;
-      while (F_(t, k) != v) ++k;
-      const int ib = F_(t, (k + 1) % 3), ic = F_(t, (k + 2) % 3);
-      StarFace f;
-      f.b = mapped_.row(ib).transpose();
-      f.c = mapped_.row(ic).transpose();
-      Eigen::Matrix2d s;
-      s.col(0) = (mesh_.vertices.row(ib) - mesh_.vertices.row(v)).transpose();
-      s.col(1) = (mesh_.vertices.row(ic) - mesh_.vertices.row(v)).transpose();
-      f.s_inv = s.inverse();
-      f.w = f.s_inv.transpose() * Vec2(1.0, 1.0);
-      f.weight = std::abs(source_area_[t]);
+    for (size_t k = 0; k < geometry.size(); ++k) {
+      const StarGeometry& s = geometry[k];
+      StarFace& f = faces[k];
+      f.b = mapped_.row(s.b).transpose();
+      f.c = mapped_.row(s.c).transpose();
+      f.s_inv = s.s_inv;
+      f.w = s.w;
+      f.weight = s.weight;
       scale = std::max({scale, (f.b - p0).norm(), (f.c - p0).norm()});
-      faces.push_back(f);
     }
     if (faces.empty() || !(scale > 0.0)) return;
     mapped_.row(v) = descend(faces, p0, scale, delta).transpose();
@@ -177,6 +189,26 @@ class Untangler {
   }
 
  private:
+  const std::vector<StarGeometry>& star_geometry(int v) {
+    std::vector<StarGeometry>& g = geometry_[static_cast<size_t>(v)];
+    if (!g.empty() || star_[static_cast<size_t>(v)].empty()) return g;
+    for (int t : star_[static_cast<size_t>(v)]) {
+      int k = 0;
+      while (F_(t, k) != v) ++k;
+      StarGeometry s;
+      s.b = F_(t, (k + 1) % 3);
+      s.c = F_(t, (k + 2) % 3);
+      Eigen::Matrix2d e;
+      e.col(0) = (mesh_.vertices.row(s.b) - mesh_.vertices.row(v)).transpose();
+      e.col(1) = (mesh_.vertices.row(s.c) - mesh_.vertices.row(v)).transpose();
+      s.s_inv = e.inverse();
+      s.w = s.s_inv.transpose() * Vec2(1.0, 1.0);
+      s.weight = std::abs(source_area_[t]);
+      g.push_back(s);
+    }
+    return g;
+  }
+
   void visit(int u, int ring, std::vector<int>& region) {
     if (ring_of_[static_cast<size_t>(u)] >= 0) return;
     ring_of_[static_cast<size_t>(u)] = ring;
@@ -189,7 +221,8 @@ class Untangler {
   std::vector<std::vector<int>> star_;  // faces around each vertex
   std::vector<char> is_fixed_;
   Eigen::VectorXd source_area_;
-  std::vector<int> ring_of_;  // -1 outside the region being built
+  std::vector<int> ring_of_;                         // -1 outside the region being built
+  std::vector<std::vector<StarGeometry>> geometry_;  // filled on a vertex's first visit
 };
 
 }  // namespace
