@@ -64,34 +64,53 @@ double star_energy(const std::vector<StarFace>& star, const Vec2& p, double delt
   return sum;
 }
 
-// A few steps of gradient descent with backtracking on a vertex's star energy, from p0; the
-// sweeps repeat, so each visit need not converge.
+// A few damped Newton steps on a vertex's star energy, from p0; the sweeps repeat, so each
+// visit need not converge. The Hessian is a forward difference of the analytic gradient (two
+// more star evaluations; the energy is smooth in p while the barrier δ > 0); where it is not
+// positive definite (a non-convex part of an inverted star) the step is the steepest descent
+// one, its length twice the last accepted step. Backtracking (Armijo) from the full step. A
+// vertex that moved less than 1e-3 of its star's size is left for the next sweep.
 Vec2 descend(const std::vector<StarFace>& faces, const Vec2& p0, double scale, double delta) {
   Vec2 p = p0, g;
   double energy = star_energy(faces, p, delta, &g);
-  // Trial displacement: half the star's size at first, then twice the last accepted one, so
-  // the backtracking does not start from the star's size at every step. A vertex that moved
-  // less than 1e-3 of its star's size is left for the next sweep.
-  double trial = 0.5 * scale;
+  double trial = 0.5 * scale;  // steepest-descent step length
+  const double h = 1e-6 * scale;
   for (int it = 0; it < 20 && std::isfinite(energy); ++it) {
     const double gn = g.norm();
     if (!(gn > 0.0) || !std::isfinite(gn)) break;
-    double step = trial / gn;
+    Vec2 dir = -g / gn;  // unit length
+    double length = trial;
+    Vec2 gx, gy;
+    if (std::isfinite(star_energy(faces, p + Vec2(h, 0.0), delta, &gx)) &&
+        std::isfinite(star_energy(faces, p + Vec2(0.0, h), delta, &gy))) {
+      Eigen::Matrix2d hess;
+      hess.col(0) = (gx - g) / h;
+      hess.col(1) = (gy - g) / h;
+      hess = (0.5 * (hess + hess.transpose())).eval();
+      if (hess(0, 0) > 0.0 && hess.determinant() > 0.0) {
+        const Vec2 newton = -hess.inverse() * g;
+        const double n = newton.norm();
+        if (n > 0.0 && std::isfinite(n)) {
+          dir = newton / n;
+          length = std::min(n, 0.5 * scale);
+        }
+      }
+    }
+    const double slope = g.dot(dir);  // < 0
     bool moved = false;
-    for (int ls = 0; ls < 20; ++ls, step *= 0.5) {
-      const Vec2 q = p - step * g;
+    double t = length;
+    for (int ls = 0; ls < 20; ++ls, t *= 0.5) {
+      const Vec2 q = p + t * dir;
       const double e = star_energy(faces, q, delta);
-      if (e < energy - 1e-4 * step * gn * gn) {
+      if (e < energy + 1e-4 * t * slope) {
         p = q;
         energy = star_energy(faces, p, delta, &g);
         moved = true;
         break;
       }
     }
-    if (!moved) break;
-    const double displacement = step * gn;
-    if (displacement < 1e-3 * scale) break;
-    trial = std::min(0.5 * scale, 2.0 * displacement);
+    if (!moved || t < 1e-3 * scale) break;
+    trial = std::min(0.5 * scale, 2.0 * t);
   }
   return p;
 }
@@ -242,10 +261,12 @@ int untangle_flipped_faces(const TriMesh& mesh, const std::vector<int>& fixed, i
   // the bad faces; the work per sweep stays proportional to the region, not to the mesh.
   constexpr int kMaxRings = 50;
   constexpr double kEps = 1e-3;
+  constexpr int kSmoothingSweeps = 3;
   int grow = 1;
   std::vector<StarFace> faces;
+  std::vector<int> region;
   for (int round = 0; round < rounds && !bad_faces.empty(); ++round) {
-    const std::vector<int> region = u.region(bad_faces, grow);
+    region = u.region(bad_faces, grow);
     const double delta = u.barrier_delta(region, kEps);
     for (int v : region) u.relax(v, delta, faces);
     std::vector<int> now = u.bad_faces_around(region);
@@ -254,6 +275,15 @@ int untangle_flipped_faces(const TriMesh& mesh, const std::vector<int>& fixed, i
       break;  // the region is as large as it gets and nothing improves
     }
     bad_faces.swap(now);
+  }
+  if (bad_faces.empty()) {
+    // Untangled: smooth the last region with the pure shape energy (δ = 0, infinite on an
+    // inverted face, so no face can fold again), which lowers |J|²/(2 det J) = (1 + |μ|²) /
+    // (1 − |μ|²) face by face, i.e. the map's distortion, where untangling moved vertices.
+    const Points2 untangled = mapped;
+    for (int sweep = 0; sweep < kSmoothingSweeps; ++sweep)
+      for (int v : region) u.relax(v, 0.0, faces);
+    if (!u.bad_faces_around(region).empty()) mapped = untangled;
   }
   return static_cast<int>(bad_faces.size());
 }
