@@ -108,7 +108,8 @@ RegistrationResult ShiftSparseDpRegistrar::register_pair(const SrvfCurve& source
     if (c.score > best.score) best = std::move(c);
   }
   if (!options_.polish_offsets.empty())
-    best = solver.polish_rotation(best, options_.polish_offsets, options_.final_rounds);
+    best = solver.polish_rotation(best, options_.polish_offsets, options_.final_rounds,
+                                  options_.polish_strip_half_width);
   // (d) continuous start point (docs/registration.md). Not only the winner: on a
   // near-symmetric shape the integer seeds can rank a lobe swap first, the true match having
   // lost to the fractional offset. So the distinct local optima — the finalists, and the best

@@ -29,6 +29,7 @@ class ShiftSparseDpRegistrar : public CurveRegistrar {
     int offset_rounds = 2;      // DP + refit rounds per start-offset refinement step
     // Rotation offsets (rad) tried from the winner before its last rounds (polish_rotation)
     std::vector<double> polish_offsets{-0.05, -0.02, 0.02, 0.05};
+    int polish_strip_half_width = 20;  // strip of the polish DPs around the winner (0: full grid)
     template <class V>
     void visit(V& v) {
       v.field("max_step", max_step, "DP step-set size M (coprime steps up to M)",
@@ -40,6 +41,9 @@ class ShiftSparseDpRegistrar : public CurveRegistrar {
               config::Range{0, 100});
       v.field("polish_offsets", polish_offsets,
               "rotation offsets (rad) tried from the winner before its last rounds");
+      v.field("polish_strip_half_width", polish_strip_half_width,
+              "half-width (samples) of the strip DPs of the rotation polish (0: full grid)",
+              config::Range{0, 100000});
       v.field("coarse_factor", coarse_factor,
               "seeds ranked by a DP at N/coarse_factor (1: no coarse stage)", config::Range{1, 64});
       v.field("coarse_candidates", coarse_candidates,

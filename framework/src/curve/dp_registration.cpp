@@ -114,10 +114,12 @@ SeedCandidate DpPairSolver::solve_seed(int seed, double theta, int rounds, const
 }
 
 SeedCandidate DpPairSolver::polish_rotation(const SeedCandidate& c,
-                                            const std::vector<double>& offsets, int rounds) {
+                                            const std::vector<double>& offsets, int rounds,
+                                            int half_width) {
   SeedCandidate best = c;
+  const DpBand band = half_width > 0 ? band_around(c.gamma, 0, half_width) : DpBand{};
   for (double d : offsets) {
-    SeedCandidate t = solve_seed(c.seed, c.theta + d, 1);
+    SeedCandidate t = solve_seed(c.seed, c.theta + d, 1, half_width > 0 ? &band : nullptr);
     if (t.score > best.score) best = std::move(t);
   }
   if (best.score > c.score && rounds > 0) {

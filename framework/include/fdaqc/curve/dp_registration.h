@@ -89,9 +89,12 @@ class DpPairSolver {
   /// Rotation polish of a converged candidate: the rotation rounds stop at a fixed point of the
   /// refit, and on MPEG-7 a seed often has several, ~1e-4 rad apart, reached from different
   /// starting θ. One DP + refit from each c.theta + offset, then `rounds` further rounds from
-  /// the best of them; returns the best of all, never worse than `c`.
+  /// the best of them; returns the best of all, never worse than `c`. With `half_width` > 0
+  /// the offset DPs run on the strip of that half-width around c's warp (a rotation offset of
+  /// a few hundredths of a radian moves the optimal warp little) and only the further rounds,
+  /// if an offset won, on the full grid.
   SeedCandidate polish_rotation(const SeedCandidate& c, const std::vector<double>& offsets,
-                                int rounds);
+                                int rounds, int half_width = 0);
 
   /// The exact score and refitted rotation of a warp at a seed (no DP).
   SeedCandidate score_warp(int seed, const Eigen::VectorXd& gamma) const;
