@@ -26,8 +26,9 @@ void check_beltrami_field(const BeltramiField& mu, Eigen::Index n_faces, const c
     s << who << ": mu has " << mu.size() << " entries, the mesh has " << n_faces << " faces";
     throw InputError(s.str());
   }
+  // |μ|² < 1 (no modulus, so no hypot per face and solve; NaN fails it as it should).
   for (Eigen::Index t = 0; t < mu.size(); ++t)
-    if (!(std::abs(mu[t]) < 1.0)) {
+    if (!(std::norm(mu[t]) < 1.0)) {
       std::ostringstream s;
       s << who << ": |mu| must be < 1 on every face; face " << t << " has mu = " << mu[t];
       throw InputError(s.str());
