@@ -104,6 +104,8 @@ std::filesystem::path execute_run(const LoadedConfig& loaded_in, const RunReques
   // is touched.
   if (request.resume && loaded.config.task == "analyze" && request.merge_from.empty())
     check_resumable(loaded, pipeline, dir);
+  if (request.resume && loaded.config.task == "template")
+    check_template_resumable(loaded, pipeline, dir);
   claim_run_folder(dir, request.resume, request.force);
   RunFolder folder(dir);
   Provenance provenance;

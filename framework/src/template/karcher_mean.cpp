@@ -4,10 +4,13 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <complex>
 #include <exception>
 #include <mutex>
 #include <string>
 #include <thread>
+
+#include <Eigen/QR>
 
 #include "fdaqc/core/closed_curve.h"
 #include "fdaqc/core/errors.h"
@@ -25,6 +28,24 @@ Eigen::Matrix2d rotation_matrix(double angle) {
 
 double norm(const Points2& v) { return std::sqrt(std::max(0.0, inner_product(v, v))); }
 
+// `g` (#N by 2, cell values) sampled half a cell later, moved back by half a cell: each
+// component's discrete Fourier series with its phases shifted (the Nyquist term dropped, its
+// phase is ambiguous). Band-limited vectors come back unchanged.
+Points2 shift_back_half_cell(const Points2& g) {
+  const Eigen::Index n = g.rows();
+  Points2 out = Points2::Zero(n, 2);
+  for (int c = 0; c < 2; ++c)
+    for (Eigen::Index k = -(n - 1) / 2; k <= (n - 1) / 2; ++k) {
+      std::complex<double> coef = 0.0;
+      for (Eigen::Index i = 0; i < n; ++i)
+        coef += g(i, c) * std::polar(1.0, -2.0 * M_PI * static_cast<double>(k * i) / n);
+      coef *= std::polar(1.0 / n, -M_PI * static_cast<double>(k) / n);  // half a cell back
+      for (Eigen::Index i = 0; i < n; ++i)
+        out(i, c) += (coef * std::polar(1.0, 2.0 * M_PI * static_cast<double>(k * i) / n)).real();
+    }
+  return out;
+}
+
 }  // namespace
 
 void KarcherOptions::validate() const {
@@ -35,6 +56,12 @@ void KarcherOptions::validate() const {
     throw InputError("template.tolerance: must be > 0, got " + std::to_string(tolerance));
   if (!(step > 0.0 && step <= 1.0))
     throw InputError("template.step: must lie in (0, 1], got " + std::to_string(step));
+  if (!(noise_factor >= 0.0))
+    throw InputError("Karcher mean: noise_factor must be >= 0, got " +
+                     std::to_string(noise_factor));
+  if (!(plateau_ratio > 0.0 && plateau_ratio <= 1.0))
+    throw InputError("Karcher mean: plateau_ratio must lie in (0, 1], got " +
+                     std::to_string(plateau_ratio));
 }
 
 void template_parallel_for(int count, int threads, const std::function<void(int, int)>& work) {
@@ -145,6 +172,36 @@ ShootingVector shoot(const SrvfCurve& mean, const SrvfCurve& shape, const CurveR
   return s;
 }
 
+Points2 karcher_gradient(const Points2& mean_q, const Points2& v, int modes) {
+  const Eigen::Index n = mean_q.rows();
+  const Eigen::MatrixXd orbit = orbit_directions(mean_q, modes);
+  // Normals of the closed-curve manifold at q̄: of the sphere, q̄ itself; of the closure
+  // constraint ∫ |q| q dt = 0, its derivative's rows |q| e_j + (q_j / |q|) q (docs/method.md
+  // §3.6). A step with a normal component is undone by the closure projection that follows it.
+  Eigen::MatrixXd w(2 * n, orbit.cols() + 3);
+  w.leftCols(orbit.cols()) = orbit;
+  for (int j = 0; j < 2; ++j)
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const double len = mean_q.row(i).norm();
+      const double r = len > 1e-300 ? mean_q(i, j) / len : 0.0;
+      w(i, orbit.cols() + j) = (j == 0 ? len : 0.0) + r * mean_q(i, 0);
+      w(n + i, orbit.cols() + j) = (j == 1 ? len : 0.0) + r * mean_q(i, 1);
+    }
+  w.col(orbit.cols() + 2).head(n) = mean_q.col(0);
+  w.col(orbit.cols() + 2).tail(n) = mean_q.col(1);
+  Eigen::VectorXd flat(2 * n);
+  flat.head(n) = v.col(0);
+  flat.tail(n) = v.col(1);
+  // Least squares on an orthonormal basis of the span (the columns are not orthogonal and the
+  // closure normals may be nearly dependent on the orbit directions for symmetric shapes).
+  const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(w);
+  flat -= w * qr.solve(flat);
+  Points2 g(n, 2);
+  g.col(0) = flat.head(n);
+  g.col(1) = flat.tail(n);
+  return g;
+}
+
 KarcherMean karcher_mean(const std::vector<SrvfCurve>& shapes, const CurveRegistrar& registrar,
                          const KarcherOptions& options) {
   options.validate();
@@ -166,98 +223,123 @@ KarcherMean karcher_mean(const std::vector<SrvfCurve>& shapes, const CurveRegist
     result.mean_centroid += s.centroid / n;
   }
 
-  auto round = [&](const SrvfCurve& mean, std::vector<ShootingVector>& out, Points2& average,
-                   double& cost) {
-    out.assign(n, {});
+  // One registration round at `mean`: the shooting vectors, the horizontal part of their
+  // average (the gradient of the Karcher cost in the quotient space, see karcher_mean.h), the
+  // norm of the vertical part removed and the cost.
+  struct Round {
+    std::vector<ShootingVector> shots;
+    Points2 gradient;
+    double vertical = 0.0;
+    double cost = 0.0;
+  };
+  auto round = [&](const SrvfCurve& mean) {
+    Round r;
+    r.shots.assign(n, {});
     template_parallel_for(n, options.threads, [&](int i, int) {
-      out[i] = shoot(mean, shapes[i], registrar, options.smoothing);
+      r.shots[i] = shoot(mean, shapes[i], registrar, options.smoothing);
     });
     // Summed in index order: the same mean for any number of threads.
-    average = Points2::Zero(samples, 2);
-    cost = 0.0;
-    for (const ShootingVector& s : out) {
+    Points2 average = Points2::Zero(samples, 2);
+    for (const ShootingVector& s : r.shots) {
       average += s.velocity / n;
-      cost += s.distance * s.distance / n;
+      r.cost += s.distance * s.distance / n;
     }
+    r.gradient = karcher_gradient(mean.q, average, samples / 4);
+    r.vertical = norm(average - r.gradient);
+    return r;
+  };
+  // The same point of shape space sampled half a cell later: an exact registration would give
+  // the same gradient; the difference is what the registrations on a sample grid add to it.
+  // Two independent errors of norm η differ by about √2 η. One registration round.
+  auto noise_at = [&](const SrvfCurve& mean, const Round& r) {
+    const Round shifted = round(srvf_curve_at_offset(mean, 0.5 / samples));
+    return norm(r.gradient - shift_back_half_cell(shifted.gradient)) / std::sqrt(2.0);
+  };
+  double previous_gradient = options.previous_gradient;
+  auto report = [&](const SrvfCurve& mean, const Points2& source, const Round& r, double step) {
+    const KarcherIterate iterate{mean, source, r.shots};
+    KarcherRound k;
+    k.previous_gradient_norm = previous_gradient;
+    const double g = norm(r.gradient);
+    // A gradient that no longer falls (plateau_ratio) may be the registrations' noise: measured
+    // at this mean, and the iteration ends if the gradient is within noise_factor of it.
+    if (options.noise_factor > 0.0 && g >= options.tolerance &&
+        g > options.plateau_ratio * previous_gradient)
+      k.noise_floor = noise_at(mean, r);
+    previous_gradient = g;
+    if (options.companion) k.companion_change = options.companion(iterate);
+    k.iterations = result.iterations;
+    k.gradient_norm = norm(r.gradient);
+    k.vertical_norm = r.vertical;
+    k.cost = r.cost;
+    k.step = step;
+    result.rounds.push_back(k);
+    result.gradient_history.push_back(k.gradient_norm);
+    if (options.on_round) options.on_round(k, iterate);
+    return k;
   };
 
   SrvfCurve mean = shapes[options.initial];
+  Points2 source(0, 2);
   if (options.start.rows() > 0) {
-    ClosedCurve polygon;
-    polygon.points = options.start;
-    mean = prepare_srvf_curve(polygon, samples);
+    source = options.start;
+    mean = prepare_srvf_curve(ClosedCurve{source}, samples);
   }
   result.iterations = options.iterations_done;
-  std::vector<ShootingVector> shots;
-  Points2 average;
-  double cost = 0.0;
-  round(mean, shots, average, cost);
+  Round current = round(mean);
   double step = options.step;
+  // A resumed run's first round repeats the last one recorded, with the step that led to it.
+  KarcherRound last = report(mean, source, current, options.iterations_done > 0 ? step : 0.0);
+  auto companion_done = [&] {
+    return !options.companion || last.companion_change < options.companion_tolerance;
+  };
   while (true) {
-    const double g = norm(average);
-    result.gradient_history.push_back(g);
-    if (options.on_round) options.on_round(result.iterations, g, mean);
-    if (g < options.tolerance) {
+    if (norm(current.gradient) < options.tolerance && companion_done()) {
       result.converged = true;
       break;
     }
-    if (result.iterations >= options.max_iterations) break;
-    // The tangent average lies in the tangent space of the sphere at q̄ up to rounding; the
-    // exponential map is followed by the closure projection (fdasrsf's karcher_mean does the same).
-    SrvfCurve candidate;
-    std::vector<ShootingVector> candidate_shots;
-    Points2 candidate_average;
-    double candidate_cost = 0.0;
-    bool accepted = false;
-    for (int halvings = 0; halvings < 8 && !accepted; ++halvings) {
-      ClosedCurve polygon;
-      polygon.points = preshape_polygon(exponential_map(mean.q, step * average));
-      // Kept as sampled: re-sampling by arc length here would undo the part of the step that
-      // re-parameterises the mean towards the specimens' matched parameterisations, and the
-      // iteration would stall (the mean is re-sampled once, after the loop).
-      candidate = srvf_curve_from_samples(polygon);
-      round(candidate, candidate_shots, candidate_average, candidate_cost);
-      accepted = candidate_cost <= cost * (1.0 + 1e-12);
-      if (!accepted) step *= 0.5;
+    if (last.noise_floor >= 0.0 &&
+        norm(current.gradient) <= options.noise_factor * last.noise_floor && companion_done()) {
+      result.at_noise_floor = true;
+      break;
     }
-    ++result.iterations;
+    if (result.iterations >= options.max_iterations) break;
+    // The step along the horizontal gradient by the exponential map, the closure projection
+    // (as fdasrsf's karcher_mean) and arc-length re-sampling: the gradient has no component
+    // along the orbit of q̄, so re-sampling (a re-parameterisation) loses nothing of the step.
+    // The full step (ε = 1) is the Karcher mean's standard fixed-point update; it is halved only
+    // if the cost rises (at most `max_halvings` times, one registration round each).
+    bool accepted = false;
+    for (int halvings = 0; halvings <= options.max_halvings && !accepted; ++halvings) {
+      Points2 polygon = preshape_polygon(exponential_map(mean.q, step * current.gradient));
+      SrvfCurve candidate = prepare_srvf_curve(ClosedCurve{polygon}, samples);
+      Round next = round(candidate);
+      accepted = next.cost <= current.cost * (1.0 + 1e-12);
+      if (accepted) {
+        ++result.iterations;
+        mean = std::move(candidate);
+        source = std::move(polygon);
+        current = std::move(next);
+        last = report(mean, source, current, step);
+      } else {
+        step *= 0.5;
+      }
+    }
     if (!accepted) {
-      // Even a small step raised the cost: the mean is as good as the registrations allow.
-      --result.iterations;
+      // Even the smallest step raised the cost: the mean is as good as the registrations allow.
       result.stalled = true;
       break;
     }
-    // A step that lowers the cost by less than 1e-6 of it: what is left of |v̄| is the
-    // registrations' discretisation, not a direction of descent.
-    const bool negligible = cost - candidate_cost < 1e-6 * cost;
-    mean = std::move(candidate);
-    shots = std::move(candidate_shots);
-    average = std::move(candidate_average);
-    cost = candidate_cost;
-    if (negligible) {
-      result.gradient_history.push_back(norm(average));
-      result.stalled = norm(average) >= options.tolerance;
-      result.converged = !result.stalled;
-      break;
-    }
   }
-  if (result.iterations > options.iterations_done) {
-    // The mean re-sampled by arc length (well-spaced samples for meshing; the same point of shape
-    // space) and registered once more: the shooting vectors are those of the mean returned.
-    ClosedCurve polygon{mean.preshape.points};
-    mean = prepare_srvf_curve(polygon, samples);
-    round(mean, shots, average, cost);
-    std::vector<Points2> v;
-    for (const ShootingVector& sv : shots) v.push_back(sv.velocity);
-    Points2 horizontal = Points2::Zero(samples, 2);
-    for (const Points2& h : horizontal_parts(mean.q, v, samples / 4)) horizontal += h / n;
-    result.gradient_history.push_back(norm(horizontal));
-    if (options.on_round) options.on_round(result.iterations, result.gradient_history.back(), mean);
-  }
+  // The noise floor at the mean returned (measured now if its round did not).
+  result.noise_floor = last.noise_floor;
+  if (std::isnan(result.noise_floor) && options.noise_factor > 0.0)
+    result.noise_floor = noise_at(mean, current);
   result.mean = std::move(mean);
-  result.shapes = std::move(shots);
-  result.gradient_norm = result.gradient_history.back();
-  result.cost = cost;
+  result.shapes = std::move(current.shots);
+  result.gradient_norm = norm(current.gradient);
+  result.vertical_norm = current.vertical;
+  result.cost = current.cost;
   return result;
 }
 

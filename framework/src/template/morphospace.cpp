@@ -76,11 +76,9 @@ double block_scale(const Eigen::MatrixXd& x) {
 
 }  // namespace
 
-std::vector<Points2> horizontal_parts(const Points2& mean_q, const std::vector<Points2>& v,
-                                      int modes) {
+Eigen::MatrixXd orbit_directions(const Points2& mean_q, int modes) {
   const Eigen::Index n = mean_q.rows();
-  if (modes <= 0) return v;
-  const int m = 2 + 2 * modes;
+  const int m = 2 + 2 * std::max(0, modes);
   Eigen::MatrixXd w(2 * n, m);
   // q̄' by periodic central differences of the cell values (cell centres t_i = (i + 1/2)/N).
   Points2 dq(n, 2);
@@ -106,6 +104,14 @@ std::vector<Points2> horizontal_parts(const Points2& mean_q, const std::vector<P
       }
       put(2 * k + phase, x);
     }
+  return w;
+}
+
+std::vector<Points2> horizontal_parts(const Points2& mean_q, const std::vector<Points2>& v,
+                                      int modes) {
+  const Eigen::Index n = mean_q.rows();
+  if (modes <= 0) return v;
+  const Eigen::MatrixXd w = orbit_directions(mean_q, modes);
   const Eigen::LDLT<Eigen::MatrixXd> gram(w.transpose() * w);
   std::vector<Points2> out;
   out.reserve(v.size());

@@ -109,22 +109,51 @@ Points2 mean_landmarks(const Points2& mean_outline, const KarcherMean& mean,
   return average;
 }
 
+double landmark_change(const Points2& a, const Points2& b, double size) {
+  if (a.rows() == 0 || a.rows() != b.rows() || !(size > 0.0))
+    return std::numeric_limits<double>::quiet_NaN();
+  return std::sqrt((a - b).rowwise().squaredNorm().mean()) / size;
+}
+
 CollectionTemplate build_template(const std::vector<PreparedShape>& shapes,
                                   const CurveRegistrar& registrar, const Mesher& mesher,
-                                  const BeltramiSolver& solver, const KarcherOptions& options) {
+                                  const BeltramiSolver& solver, KarcherOptions options,
+                                  const TemplateLandmarkOptions& landmark_options) {
   std::vector<SrvfCurve> curves;
   curves.reserve(shapes.size());
   for (const PreparedShape& s : shapes) curves.push_back(s.curve);
   CollectionTemplate t;
+  const bool landmarks = !shapes.empty() && shapes[0].landmarks.rows() > 0;
+  // The mean landmarks iterate with the outline: pulled back onto every round's mean outline
+  // through that round's registrations; the mean is converged when they also stop moving.
+  Points2 current = landmark_options.previous;
+  double size = 0.0;
+  for (const PreparedShape& s : shapes) size += s.curve.length / static_cast<double>(shapes.size());
+  if (landmarks) {
+    options.companion_tolerance = landmark_options.tolerance;
+    options.companion = [&](const KarcherIterate& it) {
+      KarcherMean at;
+      at.shapes = it.shapes;
+      Points2 outline = it.mean.preshape.points * size;
+      Vec2 centroid = Vec2::Zero();
+      for (const PreparedShape& s : shapes)
+        centroid += s.curve.centroid / static_cast<double>(shapes.size());
+      outline.rowwise() += centroid.transpose();
+      Points2 next = mean_landmarks(outline, at, shapes, mesher, solver, options.threads);
+      const double change = landmark_change(next, current, size);
+      if (landmark_options.on_update) landmark_options.on_update(current, next);
+      current = std::move(next);
+      return change;
+    };
+  }
   t.mean = karcher_mean(curves, registrar, options);
   t.specimen = std::make_unique<Specimen>();
   t.specimen->id = "template";
   t.specimen->source = "elastic Karcher mean";
   t.specimen->outline.points = t.mean.outline();
-  bool landmarks = !shapes.empty() && shapes[0].landmarks.rows() > 0;
   if (landmarks) {
-    t.specimen->landmarks.points =
-        mean_landmarks(t.specimen->outline.points, t.mean, shapes, mesher, solver, options.threads);
+    // Those of the last round: at the mean returned, with its registrations.
+    t.specimen->landmarks.points = current;
     t.specimen->landmarks.missing.assign(static_cast<size_t>(t.specimen->landmarks.size()), false);
   }
   // The template's samples are the mean's own (already arc-length samples): no resampling, so
@@ -138,11 +167,11 @@ CollectionTemplate build_template(const std::vector<PreparedShape>& shapes,
   return t;
 }
 
-std::vector<TemplateMap> map_from_template(const CollectionTemplate& tmpl,
-                                           const std::vector<PreparedShape>& shapes,
-                                           const OverlapCorrector& corrector,
-                                           const BeltramiSolver& solver, int threads,
-                                           ProgressReporter* progress) {
+std::vector<TemplateMap> map_from_template(
+    const CollectionTemplate& tmpl, const std::vector<PreparedShape>& shapes,
+    const OverlapCorrector& corrector, const BeltramiSolver& solver, int threads,
+    ProgressReporter* progress, const std::function<bool(int, TemplateMap&)>& reuse,
+    const std::function<void(int, const TemplateMap&)>& on_map) {
   const int n = static_cast<int>(shapes.size());
   if (static_cast<int>(tmpl.mean.shapes.size()) != n)
     throw InputError("template maps: the template was built from " +
@@ -151,11 +180,15 @@ std::vector<TemplateMap> map_from_template(const CollectionTemplate& tmpl,
   std::vector<TemplateMap> maps(static_cast<size_t>(n));
   std::vector<std::unique_ptr<LbsSystems>> systems(static_cast<size_t>(std::max(1, threads)));
   template_parallel_for(n, threads, [&](int i, int worker) {
-    auto& sys = systems[static_cast<size_t>(worker)];
-    if (!sys) sys = std::make_unique<LbsSystems>(make_lbs_systems(tmpl.shape, solver));
     TemplateMap& m = maps[static_cast<size_t>(i)];
     m.registration = tmpl.mean.shapes[static_cast<size_t>(i)].registration;
     m.d_fda = m.registration.distance;
+    if (reuse && reuse(i, m)) {
+      if (progress) progress->advance();
+      return;
+    }
+    auto& sys = systems[static_cast<size_t>(worker)];
+    if (!sys) sys = std::make_unique<LbsSystems>(make_lbs_systems(tmpl.shape, solver));
     const auto start = std::chrono::steady_clock::now();
     const MapConstraints c = make_constraints(tmpl.shape, shapes[i], m.registration);
     m.map = corrector.correct(c, *sys);
@@ -164,6 +197,7 @@ std::vector<TemplateMap> map_from_template(const CollectionTemplate& tmpl,
     if (!std::isfinite(m.d_qc))
       throw SolverError("template map onto specimen '" + shapes[i].specimen->id +
                         "' gave a non-finite mean |mu|");
+    if (on_map) on_map(i, m);
     if (progress) progress->advance();
   });
   return maps;

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <mutex>
 #include <numeric>
 #include <sstream>
 
@@ -23,6 +24,7 @@
 #include "fdaqc/mesh/geometry.h"
 #include "fdaqc/mesh/openmesh_adapter.h"
 #include "fdaqc/morph/morph.h"
+#include "fdaqc/pipeline/fingerprint.h"
 #include "fdaqc/pipeline/interrupt.h"
 #include "fdaqc/pipeline/morph_pair.h"
 #include "fdaqc/pipeline/morph_run.h"
@@ -189,6 +191,97 @@ std::vector<Group> groups_by_label(const std::vector<Specimen>& specimens) {
   return groups;
 }
 
+// A template map as one line of the maps journal (everything the outputs read from it; doubles
+// in nlohmann's round-trip form, so a resumed run writes the same files).
+nlohmann::json map_record(int i, const std::string& id, const TemplateMap& m) {
+  std::vector<double> mu;
+  mu.reserve(static_cast<size_t>(2 * m.map.mu.size()));
+  for (Eigen::Index f = 0; f < m.map.mu.size(); ++f) {
+    mu.push_back(m.map.mu(f).real());
+    mu.push_back(m.map.mu(f).imag());
+  }
+  return {{"i", i},
+          {"id", id},
+          {"d_qc", m.d_qc},
+          {"max_abs_mu", m.map.max_abs_mu},
+          {"mean_abs_mu", m.map.mean_abs_mu},
+          {"flipped_faces", m.map.flipped_faces},
+          {"boundary_in_order", m.map.boundary_in_order},
+          {"branch", m.map.branch},
+          {"status", static_cast<int>(m.map.status)},
+          {"message", m.map.message},
+          {"corrector_iterations", m.map.iterations},
+          {"map_ms", m.map_ms},
+          {"mu", mu}};
+}
+
+// The inverse of map_record(); `faces` is the template mesh's face count. Throws IOError naming
+// the journal line for a record that does not fit.
+void read_map_record(const nlohmann::json& j, Eigen::Index faces, TemplateMap& m,
+                     const std::string& where) {
+  try {
+    const std::vector<double> mu = j.at("mu").get<std::vector<double>>();
+    if (static_cast<Eigen::Index>(mu.size()) != 2 * faces)
+      throw std::runtime_error("mu has " + std::to_string(mu.size() / 2) +
+                               " faces, the template mesh " + std::to_string(faces));
+    m.map.mu.resize(faces);
+    for (Eigen::Index f = 0; f < faces; ++f)
+      m.map.mu(f) = {mu[static_cast<size_t>(2 * f)], mu[static_cast<size_t>(2 * f + 1)]};
+    m.d_qc = j.at("d_qc").get<double>();
+    m.map.max_abs_mu = j.at("max_abs_mu").get<double>();
+    m.map.mean_abs_mu = j.at("mean_abs_mu").get<double>();
+    m.map.flipped_faces = j.at("flipped_faces").get<int>();
+    m.map.boundary_in_order = j.at("boundary_in_order").get<bool>();
+    m.map.branch = j.at("branch").get<std::string>();
+    m.map.status = static_cast<Status>(j.at("status").get<int>());
+    m.map.message = j.at("message").get<std::string>();
+    m.map.iterations = j.at("corrector_iterations").get<int>();
+    m.map_ms = j.at("map_ms").get<double>();
+  } catch (const std::exception& e) {
+    throw IOError(where + ": not a template map record (" + e.what() + ")");
+  }
+}
+
+// Reads a file of landmark,x,y rows (mean landmark checkpoints); header only = none.
+Points2 read_landmarks_csv(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  if (!in) throw IOError(path.string() + ": cannot be read");
+  std::string line;
+  std::getline(in, line);
+  if (trim(line) != "landmark,x,y")
+    throw IOError(path.string() + ":1: expected the header landmark,x,y");
+  std::vector<Vec2> rows;
+  int line_no = 1;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (trim(line).empty()) continue;
+    const size_t a = line.find(','), b = line.find(',', a + 1);
+    try {
+      if (a == std::string::npos || b == std::string::npos) throw std::invalid_argument("fields");
+      const double x = std::stod(line.substr(a + 1, b - a - 1));
+      const double y = std::stod(line.substr(b + 1));
+      if (!std::isfinite(x) || !std::isfinite(y)) throw std::invalid_argument("not finite");
+      rows.emplace_back(x, y);
+    } catch (const std::exception&) {
+      throw IOError(path.string() + ":" + std::to_string(line_no) + ": expected landmark,x,y");
+    }
+  }
+  Points2 p(static_cast<Eigen::Index>(rows.size()), 2);
+  for (size_t i = 0; i < rows.size(); ++i)
+    p.row(static_cast<Eigen::Index>(i)) = rows[i].transpose();
+  return p;
+}
+
+std::string landmarks_csv(const Points2& p) {
+  std::ostringstream lm;
+  lm << "landmark,x,y\n";
+  for (Eigen::Index i = 0; i < p.rows(); ++i)
+    lm << i + 1 << "," << num(p(i, 0)) << "," << num(p(i, 1)) << "\n";
+  return lm.str();
+}
+
+const char* const kMapsJournal = "template_maps.journal.jsonl";
+
 }  // namespace
 
 double spearman_upper(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
@@ -206,6 +299,30 @@ double spearman_upper(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
   ry.array() -= ry.mean();
   const double denom = rx.norm() * ry.norm();
   return denom > 0 ? rx.dot(ry) / denom : 0.0;
+}
+
+RunFingerprint template_fingerprint(const ResolvedPipeline& pipeline,
+                                    const std::vector<Specimen>& specimens) {
+  RunFingerprint f = make_run_fingerprint(pipeline.resolved, specimens);
+  // The template options that act after the maps (the morphospace, statistics, figures) do not
+  // change the mean or a map; the Karcher options do.
+  if (f.config.contains("template") && f.config["template"].is_object())
+    for (const char* key : {"beta", "components", "permutations", "groups", "compare", "figures"})
+      f.config["template"].erase(key);
+  return f;
+}
+
+void check_template_resumable(const LoadedConfig& loaded, const ResolvedPipeline& pipeline,
+                              const std::filesystem::path& dir) {
+  const std::string manifest = resolve_path(loaded, loaded.config.dataset.manifest);
+  if (manifest.empty()) throw ConfigError(loaded.file + ": dataset.manifest is not set");
+  const std::vector<Specimen> specimens = io::load_dataset(manifest, loaded.config.dataset.loading);
+  const JournalCheck check =
+      check_journal(dir / kMapsJournal, template_fingerprint(pipeline, specimens));
+  if (!check.exists && std::filesystem::exists(dir / "karcher_state.csv"))
+    throw InputError((dir / kMapsJournal).string() +
+                     ": missing, so the Karcher state of this folder cannot be checked against "
+                     "the config; start a new run in another folder");
 }
 
 TemplateSummary run_template(const LoadedConfig& loaded, const ResolvedPipeline& pipeline,
@@ -268,80 +385,172 @@ TemplateSummary run_template(const LoadedConfig& loaded, const ResolvedPipeline&
   for (const Specimen& s : specimens)
     shapes.push_back(prepare_target(s, c.dataset.n_samples, c.dataset.use_landmarks));
 
-  // Karcher mean, checkpointed after every round (karcher_state.csv) for --resume.
+  // The maps journal: its header is the fingerprint of everything that determines the mean and
+  // the maps (template_fingerprint()); a resume with another config or dataset is refused
+  // (check_template_resumable(), before the folder is touched), and the maps it holds are reused.
+  const std::filesystem::path journal = folder.path() / kMapsJournal;
+  const RunFingerprint fingerprint = template_fingerprint(pipeline, specimens);
+  std::map<int, nlohmann::json> journalled;
+  {
+    std::string text = journal_header_line(fingerprint) + "\n";
+    if (resume) {
+      const JournalCheck check = check_journal(journal, fingerprint);
+      if (check.torn_line > 0)
+        folder.log(journal.string() + ":" + std::to_string(check.torn_line) +
+                   ": warning: dropped an incomplete last line (left by a killed run)");
+      if (check.exists) {
+        std::ifstream in(journal);
+        std::string line;
+        std::getline(in, line);  // the header, checked
+        for (int line_no = 2; std::getline(in, line); ++line_no) {
+          if (trim(line).empty() || !nlohmann::json::accept(line)) continue;
+          nlohmann::json j = nlohmann::json::parse(line);
+          const std::string where = journal.string() + ":" + std::to_string(line_no);
+          const int i = j.value("i", -1);
+          if (i < 0 || i >= n || j.value("id", std::string()) != specimens[i].id)
+            throw IOError(where + ": the record does not belong to this dataset");
+          text += line + "\n";
+          journalled[i] = std::move(j);
+        }
+      }
+    }
+    write_file_atomic(journal, text);  // resume: without a torn tail line; new run: the header
+  }
+
+  // Karcher mean, checkpointed after every round for --resume: karcher_state.csv (the polygon
+  // the mean was prepared from), karcher_state.json (updates, step), karcher_landmarks.csv
+  // (the mean landmarks of the round before, what the next landmark change is measured from)
+  // and karcher.csv so far.
   KarcherOptions k;
   k.max_iterations = o.max_iterations;
   k.tolerance = o.tolerance;
   k.step = o.step;
   k.threads = threads;
-  std::ostringstream karcher_log;
-  karcher_log << "round,iterations,gradient_norm\n";
+  TemplateLandmarkOptions lk;
+  std::string karcher_log =
+      "round,iterations,gradient_norm,vertical_norm,cost,step,landmark_change,noise_floor\n";
   int rounds = 0;
   const std::filesystem::path state = folder.path() / "karcher_state.csv";
-  if (resume && std::filesystem::exists(state)) {
-    k.start = read_points_csv(state);
-    if (k.start.rows() != c.dataset.n_samples)
-      throw InputError(state.string() + ": " + std::to_string(k.start.rows()) +
-                       " points, the config has dataset.n_samples " +
-                       std::to_string(c.dataset.n_samples));
-    const std::filesystem::path done = folder.path() / "karcher_state.json";
-    if (std::filesystem::exists(done)) {
-      std::ifstream in(done);
-      try {
-        k.iterations_done = nlohmann::json::parse(in).at("iterations").get<int>();
-      } catch (const std::exception& e) {
-        throw IOError(done.string() + ": not a Karcher state (" + e.what() + ")");
-      }
+  const std::filesystem::path state_json = folder.path() / "karcher_state.json";
+  const std::filesystem::path state_landmarks = folder.path() / "karcher_landmarks.csv";
+  if (resume && std::filesystem::exists(state_json)) {
+    std::ifstream in(state_json);
+    try {
+      const nlohmann::json j = nlohmann::json::parse(in);
+      k.iterations_done = j.at("iterations").get<int>();
+      k.step = j.at("step").get<double>();
+      rounds = j.at("round").get<int>();
+      if (!j.at("previous_gradient_norm").is_null())
+        k.previous_gradient = j.at("previous_gradient_norm").get<double>();
+    } catch (const std::exception& e) {
+      throw IOError(state_json.string() + ": not a Karcher state (" + e.what() + ")");
     }
+    if (k.iterations_done > 0) {
+      k.start = read_points_csv(state);
+      if (k.start.rows() != c.dataset.n_samples)
+        throw InputError(state.string() + ": " + std::to_string(k.start.rows()) +
+                         " points, the config has dataset.n_samples " +
+                         std::to_string(c.dataset.n_samples));
+    }
+    if (std::filesystem::exists(state_landmarks)) lk.previous = read_landmarks_csv(state_landmarks);
+    // The rounds before the one resumed from (it is registered again, with the same result).
+    std::ifstream log(folder.file("karcher.csv"));
+    std::string line;
+    std::getline(log, line);
+    for (int r = 0; r < rounds && std::getline(log, line); ++r) karcher_log += line + "\n";
     folder.log("resume: the Karcher mean continues from karcher_state.csv after " +
                std::to_string(k.iterations_done) + " updates");
   }
-  k.on_round = [&](int iterations, double g, const SrvfCurve& mean) {
-    karcher_log << rounds++ << "," << iterations << "," << num(g) << "\n";
-    write_file_atomic(state, points_csv(mean.preshape.points));
-    write_file_atomic(
-        folder.path() / "karcher_state.json",
-        nlohmann::json{{"iterations", iterations}, {"gradient_norm", g}}.dump() + "\n");
-    folder.log("Karcher mean: " + std::to_string(iterations) + " updates, gradient norm " + num(g));
-    std::cerr << "fdaqc: Karcher mean: " << iterations << " updates, |grad| " << num(g) << "\n";
+  lk.on_update = [&](const Points2& before, const Points2&) {
+    write_file_atomic(state_landmarks, landmarks_csv(before));
+  };
+  k.on_round = [&](const KarcherRound& r, const KarcherIterate& it) {
+    std::ostringstream row;
+    row << rounds << "," << r.iterations << "," << num(r.gradient_norm) << ","
+        << num(r.vertical_norm) << "," << num(r.cost) << "," << num(r.step) << ","
+        << (std::isnan(r.companion_change) ? std::string() : num(r.companion_change)) << ","
+        << (std::isnan(r.noise_floor) ? std::string() : num(r.noise_floor)) << "\n";
+    karcher_log += row.str();
+    // The polygon the mean was prepared from: a resume prepares the same mean from it.
+    if (it.source.rows() > 0) write_file_atomic(state, points_csv(it.source));
+    write_file_atomic(folder.file("karcher.csv"), karcher_log);
+    write_file_atomic(state_json, nlohmann::json{{"round", rounds},
+                                                 {"iterations", r.iterations},
+                                                 {"step", r.step > 0 ? r.step : k.step},
+                                                 {"gradient_norm", r.gradient_norm},
+                                                 {"previous_gradient_norm",
+                                                  std::isnan(r.previous_gradient_norm)
+                                                      ? nlohmann::json()
+                                                      : nlohmann::json(r.previous_gradient_norm)}}
+                                          .dump() +
+                                      "\n");
+    ++rounds;
+    folder.log("Karcher mean: " + std::to_string(r.iterations) + " updates, gradient norm " +
+               num(r.gradient_norm) + ", cost " + num(r.cost));
+    std::cerr << "fdaqc: Karcher mean: " << r.iterations << " updates, |grad| "
+              << num(r.gradient_norm) << ", cost " << num(r.cost) << "\n";
     if (stop_requested())
-      throw Interrupted("stopped during the Karcher mean after " + std::to_string(iterations) +
+      throw Interrupted("stopped during the Karcher mean after " + std::to_string(r.iterations) +
                         " updates; --resume continues from karcher_state.csv");
   };
   install_stop_handlers();
   const auto start_karcher = Clock::now();
-  const CollectionTemplate tmpl =
-      build_template(shapes, *pipeline.registrar, *pipeline.mesher, *pipeline.beltrami_solver, k);
+  const CollectionTemplate tmpl = build_template(shapes, *pipeline.registrar, *pipeline.mesher,
+                                                 *pipeline.beltrami_solver, k, lk);
   TemplateSummary summary;
   summary.karcher_seconds = seconds_since(start_karcher);
   summary.specimens = n;
   summary.iterations = tmpl.mean.iterations;
   summary.converged = tmpl.mean.converged;
-  summary.karcher_status = tmpl.mean.converged ? "converged"
-                           : tmpl.mean.stalled ? "stalled"
-                                               : "max_iterations";
+  summary.karcher_status = tmpl.mean.converged        ? "converged"
+                           : tmpl.mean.at_noise_floor ? "noise_floor"
+                           : tmpl.mean.stalled        ? "stalled"
+                                                      : "max_iterations";
+  summary.noise_floor = tmpl.mean.noise_floor;
   summary.gradient_norm = tmpl.mean.gradient_norm;
-  write_file_atomic(folder.file("karcher.csv"), karcher_log.str());
+  std::cerr << "fdaqc: Karcher mean: noise floor of the gradient " << num(tmpl.mean.noise_floor)
+            << "\n";
+  write_file_atomic(folder.file("karcher.csv"), karcher_log);
   write_file_atomic(folder.file("mean_outline.csv"), points_csv(tmpl.specimen->outline.points));
   const Points2& mean_lm = tmpl.shape.landmarks;
-  if (mean_lm.rows() > 0) {
-    std::ostringstream lm;
-    lm << "landmark,x,y\n";
-    for (Eigen::Index i = 0; i < mean_lm.rows(); ++i)
-      lm << i + 1 << "," << num(mean_lm(i, 0)) << "," << num(mean_lm(i, 1)) << "\n";
-    write_file_atomic(folder.file("mean_landmarks.csv"), lm.str());
-  }
-  if (!tmpl.mean.converged && !tmpl.mean.stalled)
+  if (mean_lm.rows() > 0)
+    write_file_atomic(folder.file("mean_landmarks.csv"), landmarks_csv(mean_lm));
+  if (!tmpl.mean.converged && !tmpl.mean.at_noise_floor)
     folder.log("warning: the Karcher mean stopped at " + std::to_string(tmpl.mean.iterations) +
                " updates with gradient norm " + num(tmpl.mean.gradient_norm) + " (tolerance " +
                num(o.tolerance) + ")");
 
-  // One map per specimen from the template.
+  // One map per specimen from the template, journalled as it finishes (reused on --resume).
   const auto start_maps = Clock::now();
   ProgressReporter progress("template maps", n);
   progress.begin();
+  const Eigen::Index template_faces = tmpl.shape.mesh.mesh.n_faces();
+  std::mutex journal_mutex;
+  std::ofstream journal_out(journal, std::ios::app);
+  if (!journal_out) throw IOError(journal.string() + ": cannot be opened for appending");
+  if (!journalled.empty())
+    folder.log("resume: " + std::to_string(journalled.size()) + " of " + std::to_string(n) +
+               " template maps taken from " + std::string(kMapsJournal));
   const std::vector<TemplateMap> maps = map_from_template(
-      tmpl, shapes, *pipeline.overlap_corrector, *pipeline.beltrami_solver, threads, &progress);
+      tmpl, shapes, *pipeline.overlap_corrector, *pipeline.beltrami_solver, threads, &progress,
+      [&](int i, TemplateMap& m) {
+        const auto it = journalled.find(i);
+        if (it == journalled.end()) return false;
+        read_map_record(it->second, template_faces, m,
+                        journal.string() + ": specimen '" + specimens[i].id + "'");
+        return true;
+      },
+      [&](int i, const TemplateMap& m) {
+        {
+          std::lock_guard<std::mutex> lock(journal_mutex);
+          journal_out << map_record(i, specimens[i].id, m).dump() << "\n";
+          journal_out.flush();
+          if (!journal_out) throw IOError(journal.string() + ": write failed");
+        }
+        if (stop_requested())
+          throw Interrupted("stopped during the template maps; --resume continues from " +
+                            std::string(kMapsJournal));
+      });
   progress.finish();
   summary.maps_seconds = seconds_since(start_maps);
   const TriMesh& mesh = tmpl.shape.mesh.mesh;
@@ -699,6 +908,9 @@ TemplateSummary run_template(const LoadedConfig& loaded, const ResolvedPipeline&
                   {"converged", tmpl.mean.converged},
                   {"status", summary.karcher_status},
                   {"gradient_norm", tmpl.mean.gradient_norm},
+                  {"vertical_norm", tmpl.mean.vertical_norm},
+                  {"noise_floor", tmpl.mean.noise_floor},
+                  {"noise_factor", k.noise_factor},
                   {"cost", tmpl.mean.cost},
                   {"tolerance", o.tolerance}};
   j["template_mesh"] = {{"vertices", mesh.n_vertices()},

@@ -4,6 +4,7 @@
 // interior landmarks, meshed once, and one FDA-QC map template → specimen per specimen (paper
 // §3.1: boundary registration, boundary condition, LBS, overlap correction, with the configured
 // plugins). N maps instead of N², and Beltrami coefficients that all live on the template's faces.
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -45,12 +46,30 @@ Points2 mean_landmarks(const Points2& mean_outline, const KarcherMean& mean,
                        const std::vector<PreparedShape>& shapes, const Mesher& mesher,
                        const BeltramiSolver& solver, int threads);
 
-/// Karcher mean of `shapes` (prepare_target()), mean landmarks when every shape has landmarks,
-/// and the template meshed with `mesher`. Throws as karcher_mean(), mean_landmarks() and the
-/// mesher.
+/// How the mean landmarks iterate with the outline (build_template()).
+struct TemplateLandmarkOptions {
+  /// The mean landmarks are re-computed (mean_landmarks()) after every Karcher round at that
+  /// round's mean; the mean is `converged` only when they moved less than this between two
+  /// rounds (RMS displacement over the landmarks / mean perimeter).
+  double tolerance = 1e-3;
+  /// Resume: the mean landmarks of the round the Karcher mean resumes from (#L by 2; empty: none).
+  Points2 previous = Points2(0, 2);
+  /// Called with the mean landmarks of the round before and of this round, every round (e.g. to
+  /// checkpoint `before` for a resume: the next change is measured from it).
+  std::function<void(const Points2& before, const Points2& now)> on_update;
+};
+
+/// RMS distance between two landmark configurations (#L by 2) divided by `size`; NaN if either
+/// is empty or their sizes differ.
+double landmark_change(const Points2& a, const Points2& b, double size);
+
+/// Karcher mean of `shapes` (prepare_target()), with the mean landmarks iterated with it when
+/// every shape has landmarks (KarcherOptions::companion), and the template meshed with `mesher`.
+/// Throws as karcher_mean(), mean_landmarks() and the mesher.
 CollectionTemplate build_template(const std::vector<PreparedShape>& shapes,
                                   const CurveRegistrar& registrar, const Mesher& mesher,
-                                  const BeltramiSolver& solver, const KarcherOptions& options);
+                                  const BeltramiSolver& solver, KarcherOptions options,
+                                  const TemplateLandmarkOptions& landmarks = {});
 
 /// One map template → specimen.
 struct TemplateMap {
@@ -65,10 +84,14 @@ struct TemplateMap {
 /// round (the template's SRVF is the mean's). Per-thread LBS systems; `progress` (optional)
 /// advances once per map. Results in the order of `shapes`, independent of `threads`.
 /// Throws SolverError naming the specimen for a non-finite map.
-std::vector<TemplateMap> map_from_template(const CollectionTemplate& tmpl,
-                                           const std::vector<PreparedShape>& shapes,
-                                           const OverlapCorrector& corrector,
-                                           const BeltramiSolver& solver, int threads,
-                                           ProgressReporter* progress = nullptr);
+/// Resume: `reuse(i, map)` (optional) may fill map i from an earlier run (its registration is
+/// set from the template first) and return true, and it is then not computed; `on_map(i, map)`
+/// (optional) is called from the worker thread for every map computed (e.g. to journal it; it
+/// may throw, e.g. Interrupted, which stops the other threads after their map at hand).
+std::vector<TemplateMap> map_from_template(
+    const CollectionTemplate& tmpl, const std::vector<PreparedShape>& shapes,
+    const OverlapCorrector& corrector, const BeltramiSolver& solver, int threads,
+    ProgressReporter* progress = nullptr, const std::function<bool(int, TemplateMap&)>& reuse = {},
+    const std::function<void(int, const TemplateMap&)>& on_map = {});
 
 }  // namespace fdaqc

@@ -6,7 +6,9 @@
 //   mean_outline.csv        x,y: the mean outline in the collection's mean size and position
 //   mean_landmarks.csv      landmark,x,y (with landmarks)
 //   karcher.csv             round, iterations, gradient_norm: the Karcher iteration
-//   karcher_state.csv       x,y: the last mean pre-shape (what --resume starts from)
+//   karcher_state.csv       x,y: the polygon the last mean was prepared from (--resume), with
+//                           karcher_state.json and karcher_landmarks.csv
+//   template_maps.journal.jsonl  the fingerprint header, then one record per finished map
 //   template_mesh.ply       the template mesh, per face the mean |μ| over the specimens
 //   specimens.csv           id, label, d_fda, d_qc, flipped faces, branch, status per map
 //   mu.csv                  id, face, mu_re, mu_im: μ of every map on every template face
@@ -20,6 +22,7 @@
 //   group_means.csv         group, i, x, y: the outlines of the group means
 //   figures/mean_shape, figures/morphospace, figures/pc_deformations, figures/group_growth
 //   summary.json
+#include <filesystem>
 #include <string>
 
 #include "fdaqc/config/run_config.h"
@@ -33,9 +36,11 @@ struct TemplateSummary {
   int specimens = 0;
   int iterations = 0;
   bool converged = false;
-  /// "converged" (|v̄| < tolerance), "stalled" (no step lowered the cost) or "max_iterations".
+  /// "converged" (|v̄_h| < tolerance), "noise_floor" (|v̄_h| within KarcherOptions::noise_factor
+  /// of the registrations' noise floor), "stalled" (no step lowered the cost) or "max_iterations".
   std::string karcher_status;
   double gradient_norm = 0.0;
+  double noise_floor = 0.0;  ///< KarcherMean::noise_floor
   double mean_d_fda = 0.0;
   double mean_d_qc = 0.0;
   int non_bijective_maps = 0;
@@ -48,6 +53,12 @@ struct TemplateSummary {
 /// bad `template.groups`, InputError for an invalid specimen (named), IOError for unwritable files.
 TemplateSummary run_template(const LoadedConfig& loaded, const ResolvedPipeline& pipeline,
                              int threads, bool resume, RunFolder& folder);
+
+/// Before `--resume` touches the run folder `dir`: loads the dataset and checks the fingerprint
+/// of the folder's template maps journal against this config and dataset. Throws InputError
+/// naming every difference, or when the folder has a Karcher state but no journal.
+void check_template_resumable(const LoadedConfig& loaded, const ResolvedPipeline& pipeline,
+                              const std::filesystem::path& dir);
 
 /// Spearman's rank correlation of the upper triangles (i < j) of two #n by n matrices (ties get
 /// their mean rank). Throws InputError for different sizes or n < 3.
