@@ -2,6 +2,7 @@
 // mean, the template maps and the morphospace.
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <complex>
 
 #include "fdaqc/config/run_config.h"
 #include "fdaqc/core/errors.h"
@@ -71,8 +72,11 @@ TEST_CASE("the Karcher mean of two shapes is the midpoint of their geodesic", "[
       fdaqc::prepare_srvf_curve(blob(0.0, 0.2, 400, 0.0, 50, 1.0, 3.0, {2, 2}), kSamples);
   const fdaqc::KarcherMean mean = fdaqc::karcher_mean({a, b}, *plugins.p.registrar);
   for (double g : mean.gradient_history) UNSCOPED_INFO("gradient " << g);
-  // The DP registrations leave |v̄| ≈ 0.04 θ here: the iteration ends when no step lowers the cost.
-  CHECK((mean.converged || mean.stalled));
+  // The DP registrations leave a gradient of a few 1e-3 here (their noise floor): the iteration
+  // ends there, or when no step lowers the cost.
+  INFO("noise floor " << mean.noise_floor << " gradient " << mean.gradient_norm);
+  CHECK((mean.converged || mean.at_noise_floor || mean.stalled));
+  CHECK(std::isfinite(mean.noise_floor));
   CHECK(mean.iterations >= 1);
   // The morph's boundary at τ = 0.5 (morph/boundary_path.h) of the registered pair a → b.
   const fdaqc::RegistrationResult r = plugins.p.registrar->register_pair(a, b);
@@ -184,4 +188,93 @@ TEST_CASE("principal components of a known matrix", "[template]") {
   CHECK(std::abs(p.loadings(1, 0)) == Approx(0.8));
   CHECK(p.variance(0) == Approx((1.5 * 1.5 * 2 + 0.5 * 0.5 * 2) / 3.0));
   CHECK_THROWS_AS(fdaqc::principal_components(Eigen::MatrixXd(1, 3), 2), fdaqc::InputError);
+}
+
+namespace {
+
+// Least-squares similarity z ↦ a z + b (complex a) taking `from` onto `to` (rows matched).
+Points2 apply_fitted_similarity(const Points2& from, const Points2& to, const Points2& points) {
+  using C = std::complex<double>;
+  C mf = 0, mt = 0;
+  for (Eigen::Index i = 0; i < from.rows(); ++i) {
+    mf += C(from(i, 0), from(i, 1)) / static_cast<double>(from.rows());
+    mt += C(to(i, 0), to(i, 1)) / static_cast<double>(to.rows());
+  }
+  C num = 0;
+  double den = 0;
+  for (Eigen::Index i = 0; i < from.rows(); ++i) {
+    const C f = C(from(i, 0), from(i, 1)) - mf, t = C(to(i, 0), to(i, 1)) - mt;
+    num += std::conj(f) * t;
+    den += std::norm(f);
+  }
+  const C a = num / den;
+  Points2 out(points.rows(), 2);
+  for (Eigen::Index i = 0; i < points.rows(); ++i) {
+    const C z = a * (C(points(i, 0), points(i, 1)) - mf) + mt;
+    out.row(i) << z.real(), z.imag();
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("the mean landmarks of similar copies of a landmarked shape are its landmarks",
+          "[template]") {
+  Plugins plugins;
+  const fdaqc::ResolvedPipeline& p = plugins.p;
+  // Landmarks inside blob(0.2, 0.1) (its radius is at least 0.7), carried with every copy.
+  Points2 landmarks(4, 2);
+  landmarks << 0.3, 0.1, -0.25, 0.3, 0.05, -0.4, -0.35, -0.2;
+  struct Copy {
+    double reparam, angle, scale;
+    fdaqc::Vec2 shift;
+    int start;
+  };
+  const std::vector<Copy> copies = {{0.0, 0.0, 1.0, {0, 0}, 0},
+                                    {0.25, 1.1, 2.0, {4, 1}, 90},
+                                    {-0.2, -2.0, 0.7, {-3, 0}, 250},
+                                    {0.1, 2.9, 1.4, {1, -6}, 333}};
+  std::vector<fdaqc::Specimen> specimens(copies.size());
+  for (size_t k = 0; k < copies.size(); ++k) {
+    const Copy& c = copies[k];
+    specimens[k].id = "c" + std::to_string(k);
+    specimens[k].outline = blob(0.2, 0.1, 400, c.reparam, c.start, c.angle, c.scale, c.shift);
+    Points2 lm(landmarks.rows(), 2);
+    for (Eigen::Index i = 0; i < landmarks.rows(); ++i) {
+      const double x = landmarks(i, 0), y = landmarks(i, 1);
+      lm(i, 0) = c.scale * (std::cos(c.angle) * x - std::sin(c.angle) * y) + c.shift.x();
+      lm(i, 1) = c.scale * (std::sin(c.angle) * x + std::cos(c.angle) * y) + c.shift.y();
+    }
+    specimens[k].landmarks.points = lm;
+    specimens[k].landmarks.missing.assign(static_cast<size_t>(lm.rows()), false);
+  }
+  std::vector<fdaqc::PreparedShape> shapes;
+  for (const fdaqc::Specimen& s : specimens)
+    shapes.push_back(fdaqc::prepare_target(s, kSamples, true));
+  std::vector<fdaqc::Points2> per_round;
+  fdaqc::TemplateLandmarkOptions lk;
+  lk.on_update = [&](const Points2&, const Points2& now) { per_round.push_back(now); };
+  const fdaqc::CollectionTemplate t =
+      fdaqc::build_template(shapes, *p.registrar, *p.mesher, *p.beltrami_solver, {}, lk);
+  const Points2& mean_lm = t.specimen->landmarks.points;
+  REQUIRE(mean_lm.rows() == landmarks.rows());
+  // Iterated with the outline: re-computed at every round's mean (the first round and at least
+  // one update), and the last change is below the tolerance.
+  CHECK(per_round.size() == t.mean.rounds.size());
+  CHECK(per_round.size() >= 2);
+  CHECK(t.mean.converged);
+  CHECK(t.mean.rounds.back().companion_change < lk.tolerance);
+  // The expected landmarks: the original's, carried by the similarity that takes the original
+  // outline onto the template (fitted to the points the registration matches).
+  const fdaqc::SrvfCurve original = fdaqc::prepare_srvf_curve(blob(0.2, 0.1), kSamples);
+  const fdaqc::RegistrationResult r = p.registrar->register_pair(t.shape.curve, original);
+  const Points2 expected = apply_fitted_similarity(fdaqc::boundary_targets(r, original),
+                                                   t.specimen->outline.points, landmarks);
+  const double error = fdaqc::landmark_change(mean_lm, expected, t.mean.mean_length);
+  INFO("RMS landmark error / mean perimeter " << error << ", d_FDA " << r.distance);
+  // A similarity is harmonic and the P1 boundary-only map reproduces it exactly up to how far
+  // the matched boundary points are from a similarity image of the template's samples: the
+  // registration's error (d_FDA ≈ 8e-4 here, a parameter error of a fraction of a sample) and the
+  // chord error of 100 samples (h² κ / 8 ≈ 4e-4 of the perimeter at most). Measured: 1.2e-5.
+  CHECK(error < 2e-4);
 }

@@ -3,8 +3,11 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "test_support.h"
 
@@ -97,4 +100,74 @@ TEST_CASE("fdaqc template refuses a group label no specimen has", "[e2e][templat
       manifest.string() + " --out " + (dir.path() / "run").string());
   CHECK(r.exit_code == 1);
   CHECK_THAT(r.output, Catch::Contains("template.groups: no specimen has the label 'A'"));
+}
+
+namespace {
+
+std::string file_text(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// specimens.csv without its last column, map_ms (a timing: a recomputed map takes another time).
+std::string without_timing(const std::string& csv) {
+  std::istringstream in(csv);
+  std::string line, out;
+  while (std::getline(in, line)) out += line.substr(0, line.rfind(',')) + "\n";
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("fdaqc template --resume reuses the journalled maps and writes the same files",
+          "[e2e][template][cli]") {
+  fdaqc::test::TempDir dir("template-resume");
+  const fs::path manifest = small_manifest(dir.path() / "input");
+  const fs::path out = dir.path() / "run";
+  const std::string args =
+      "template configs/examples/kew_leaves_template.yaml --threads 2 --set dataset.n_samples=100 "
+      "--set template.groups=[] --set template.permutations=99 --set template.figures=false "
+      "--set dataset.manifest=" +
+      manifest.string() + " --out " + out.string();
+  const auto full = fdaqc::test::run_cli(args);
+  INFO(full.output);
+  REQUIRE(full.exit_code == 0);
+  const std::vector<std::string> outputs = {
+      "karcher.csv",  "mean_outline.csv", "specimens.csv",  "mu.csv",         "scores.csv",
+      "variance.csv", "d_template.csv",   "statistics.csv", "group_means.csv"};
+  std::map<std::string, std::string> before;
+  for (const std::string& f : outputs) before[f] = file_text(out / f);
+  // A run stopped after 4 of the 9 maps: the journal keeps its header and 4 records (the last
+  // one torn, as a killed run leaves it), the outputs after the maps do not exist yet.
+  const fs::path journal = out / "template_maps.journal.jsonl";
+  {
+    std::istringstream in(file_text(journal));
+    std::string line, kept;
+    for (int k = 0; k < 5 && std::getline(in, line); ++k) kept += line + "\n";
+    REQUIRE(std::getline(in, line));
+    kept += line.substr(0, line.size() / 2);  // torn
+    std::ofstream(journal, std::ios::binary | std::ios::trunc) << kept;
+  }
+  for (const std::string& f : outputs)
+    if (f != "karcher.csv") fs::remove(out / f);
+  const auto resumed = fdaqc::test::run_cli(args + " --resume");
+  INFO(resumed.output);
+  REQUIRE(resumed.exit_code == 0);
+  CHECK_THAT(file_text(out / "run.log"), Catch::Contains("4 of 9 template maps taken from"));
+  for (const std::string& f : outputs) {
+    INFO(f);
+    if (f == "specimens.csv")
+      CHECK(without_timing(file_text(out / f)) == without_timing(before[f]));
+    else
+      CHECK(file_text(out / f) == before[f]);
+  }
+  const std::string resumed_specimens = file_text(out / "specimens.csv");
+  // A resume with a config that changes the mean is refused, naming the key, before the folder
+  // is touched.
+  const auto changed = fdaqc::test::run_cli(args + " --resume --set template.tolerance=0.01");
+  CHECK(changed.exit_code != 0);
+  CHECK_THAT(changed.output, Catch::Contains("template.tolerance"));
+  CHECK(file_text(out / "specimens.csv") == resumed_specimens);
 }
