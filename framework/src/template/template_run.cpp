@@ -426,7 +426,9 @@ TemplateSummary run_template(const LoadedConfig& loaded, const ResolvedPipeline&
   k.tolerance = o.tolerance;
   k.step = o.step;
   k.threads = threads;
+  k.noise_factor = o.noise_factor;
   TemplateLandmarkOptions lk;
+  lk.tolerance = o.landmark_tolerance;
   std::string karcher_log =
       "round,iterations,gradient_norm,vertical_norm,cost,step,landmark_change,noise_floor\n";
   int rounds = 0;

@@ -140,6 +140,10 @@ struct TemplateTaskOptions {
   int max_iterations = 30;  ///< Karcher mean: exponential-map updates at most
   double tolerance = 1e-4;  ///< Karcher mean: stop when the mean shooting vector is shorter (rad)
   double step = 1.0;        ///< Karcher mean: step of the update (halved when the cost rises)
+  /// Karcher mean: stop when the gradient is within this factor of its measured noise floor
+  /// (0 = never measured; docs/template.md)
+  double noise_factor = 2.0;
+  double landmark_tolerance = 1e-3;  ///< mean landmarks: RMS change per round / mean perimeter
   double beta = 0.5;        ///< boundary weight of the joint PCA (paper's β)
   int components = 10;      ///< principal components kept
   int permutations = 999;   ///< PERMANOVA on the template dissimilarity (0 = none)
@@ -155,6 +159,13 @@ struct TemplateTaskOptions {
             config::Range{1e-12, 1});
     v.field("step", step, "Karcher mean: step of the exponential-map update",
             config::Range{1e-6, 1});
+    v.field("noise_factor", noise_factor,
+            "Karcher mean: stop when the gradient is within this factor of its noise floor "
+            "(0 = off)",
+            config::Range{0, 100});
+    v.field("landmark_tolerance", landmark_tolerance,
+            "mean landmarks: RMS change between rounds / mean perimeter at which they stop",
+            config::Range{1e-12, 1});
     v.field("beta", beta, "boundary weight of the joint PCA", config::Range{0, 1});
     v.field("components", components, "principal components kept", config::Range{1, 1000});
     v.field("permutations", permutations, "PERMANOVA permutations (0 = no test)",
