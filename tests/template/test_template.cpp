@@ -59,8 +59,11 @@ TEST_CASE("the Karcher mean of similar, re-started, re-parameterised copies is t
   for (double g : mean.gradient_history) UNSCOPED_INFO("gradient " << g);
   CHECK(mean.converged);
   const double d = plugins.p.registrar->register_pair(mean.mean, shape).distance;
-  INFO("d_FDA(mean, shape) = " << d << ", iterations " << mean.iterations);
+  INFO("d_FDA(mean, shape) = " << d << ", iterations " << mean.iterations << ", noise floor "
+                               << mean.noise_floor);
   CHECK(d <= 1e-3);
+  // Copies of one shape register nearly exactly: the gradient's noise floor is small too.
+  CHECK(mean.noise_floor < 1e-3);
   // Collection size and position: the mean length and centroid of the copies.
   CHECK(mean.mean_length == Approx((copies[0].length + copies[1].length + copies[2].length) / 3));
 }

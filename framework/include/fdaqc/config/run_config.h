@@ -140,10 +140,6 @@ struct TemplateTaskOptions {
   int max_iterations = 30;  ///< Karcher mean: exponential-map updates at most
   double tolerance = 1e-4;  ///< Karcher mean: stop when the mean shooting vector is shorter (rad)
   double step = 1.0;        ///< Karcher mean: step of the update (halved when the cost rises)
-  /// Karcher mean: stop when the gradient is within this factor of its measured noise floor
-  /// (0 = never measured; docs/template.md)
-  double noise_factor = 2.0;
-  double landmark_tolerance = 1e-3;  ///< mean landmarks: RMS change per round / mean perimeter
   double beta = 0.5;        ///< boundary weight of the joint PCA (paper's β)
   int components = 10;      ///< principal components kept
   int permutations = 999;   ///< PERMANOVA on the template dissimilarity (0 = none)
@@ -151,6 +147,11 @@ struct TemplateTaskOptions {
       groups;           ///< two labels for the group-mean morph (empty = the two largest)
   std::string compare;  ///< all-pairs D matrix CSV of an analyze run (rank correlation); optional
   bool figures = true;
+  /// Karcher mean: stop when the gradient is within this factor of its measured noise floor
+  /// (0 = never measured; docs/template.md)
+  double noise_factor = 2.0;
+  /// mean landmarks: RMS change per round / mean perimeter at which they stop
+  double landmark_tolerance = 1e-3;
   template <class V>
   void visit(V& v) {
     v.field("max_iterations", max_iterations, "Karcher mean: updates at most",

@@ -44,9 +44,11 @@ struct ShootingVector {
 struct KarcherRound {
   int iterations = 0;          ///< updates done before this round's registrations
   double gradient_norm = 0.0;  ///< |v̄_h|: the horizontal part of the mean shooting vector (rad)
-  double vertical_norm = 0.0;  ///< |v̄ − v̄_h|: the part along the orbit of q̄ (not shape change)
-  double cost = 0.0;           ///< (1/n) Σ θ_i²
-  double step = 0.0;           ///< ε of the update that led here (0 for the first round)
+  /// |v̄ − v̄_h|: the part removed, along the orbit of q̄ (not shape change) and normal to the
+  /// closed curves (undone by the closure projection)
+  double vertical_norm = 0.0;
+  double cost = 0.0;  ///< (1/n) Σ θ_i²
+  double step = 0.0;  ///< ε of the update that led here (0 for the first round)
   /// What KarcherOptions::companion reported for this round (e.g. how far the mean landmarks
   /// moved); NaN without a companion or when it has nothing to compare with yet.
   double companion_change = std::numeric_limits<double>::quiet_NaN();

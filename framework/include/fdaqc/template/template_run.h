@@ -5,7 +5,8 @@
 // plugins, builds the morphospace and its statistics, and writes into the run folder:
 //   mean_outline.csv        x,y: the mean outline in the collection's mean size and position
 //   mean_landmarks.csv      landmark,x,y (with landmarks)
-//   karcher.csv             round, iterations, gradient_norm: the Karcher iteration
+//   karcher.csv             per round: iterations, gradient_norm (|v̄_h|), vertical_norm,
+//                           cost, step, landmark_change, noise_floor
 //   karcher_state.csv       x,y: the polygon the last mean was prepared from (--resume), with
 //                           karcher_state.json and karcher_landmarks.csv
 //   template_maps.journal.jsonl  the fingerprint header, then one record per finished map
@@ -49,7 +50,9 @@ struct TemplateSummary {
 };
 
 /// Runs the task into `folder` with `threads` worker threads; `resume` continues the Karcher
-/// iteration from the folder's karcher_state.csv. Throws ConfigError for a missing manifest or a
+/// iteration from the folder's karcher_state.csv and reuses the maps of its
+/// template_maps.journal.jsonl (whose fingerprint must match: InputError naming the
+/// differences otherwise). Throws ConfigError for a missing manifest or a
 /// bad `template.groups`, InputError for an invalid specimen (named), IOError for unwritable files.
 TemplateSummary run_template(const LoadedConfig& loaded, const ResolvedPipeline& pipeline,
                              int threads, bool resume, RunFolder& folder);
