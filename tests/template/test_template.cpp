@@ -281,3 +281,28 @@ TEST_CASE("the mean landmarks of similar copies of a landmarked shape are its la
   // chord error of 100 samples (h² κ / 8 ≈ 4e-4 of the perimeter at most). Measured: 1.2e-5.
   CHECK(error < 2e-4);
 }
+
+TEST_CASE("the Karcher gradient removes re-parameterisations and keeps shape changes",
+          "[template]") {
+  // blob(a2, a3, N, c) samples r(t) at t = s + c sin s: changing c re-parameterises the curve,
+  // changing a2 changes its shape. Both SRVFs sampled as they are (unit length).
+  const double eps = 1e-4;
+  auto q = [&](double a2, double c) {
+    return fdaqc::srvf_curve_from_samples(blob(a2, 0.1, kSamples, c)).q;
+  };
+  const Points2 q0 = q(0.2, 0.1);
+  const Points2 reparam = (q(0.2, 0.1 + eps) - q0) / eps;
+  const Points2 shape = (q(0.2 + eps, 0.1) - q0) / eps;
+  const Points2 g_reparam = fdaqc::karcher_gradient(q0, reparam, kSamples / 4);
+  const Points2 g_shape = fdaqc::karcher_gradient(q0, shape, kSamples / 4);
+  const double n_reparam = std::sqrt(fdaqc::inner_product(reparam, reparam));
+  const double n_shape = std::sqrt(fdaqc::inner_product(shape, shape));
+  const double left_reparam = std::sqrt(fdaqc::inner_product(g_reparam, g_reparam)) / n_reparam;
+  const double left_shape = std::sqrt(fdaqc::inner_product(g_shape, g_shape)) / n_shape;
+  INFO("re-parameterisation: " << left_reparam
+                               << " of its norm left; shape change: " << left_shape);
+  CHECK(left_reparam < 0.02);
+  CHECK(left_shape > 0.5);
+  // The gradient is tangent to the sphere at q0.
+  CHECK(std::abs(fdaqc::inner_product(g_shape, q0)) < 1e-9 * n_shape);
+}
