@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
-#include <complex>
 #include <exception>
 #include <mutex>
 #include <string>
@@ -27,24 +26,6 @@ Eigen::Matrix2d rotation_matrix(double angle) {
 }
 
 double norm(const Points2& v) { return std::sqrt(std::max(0.0, inner_product(v, v))); }
-
-// `g` (#N by 2, cell values) sampled half a cell later, moved back by half a cell: each
-// component's discrete Fourier series with its phases shifted (the Nyquist term dropped, its
-// phase is ambiguous). Band-limited vectors come back unchanged.
-Points2 shift_back_half_cell(const Points2& g) {
-  const Eigen::Index n = g.rows();
-  Points2 out = Points2::Zero(n, 2);
-  for (int c = 0; c < 2; ++c)
-    for (Eigen::Index k = -(n - 1) / 2; k <= (n - 1) / 2; ++k) {
-      std::complex<double> coef = 0.0;
-      for (Eigen::Index i = 0; i < n; ++i)
-        coef += g(i, c) * std::polar(1.0, -2.0 * M_PI * static_cast<double>(k * i) / n);
-      coef *= std::polar(1.0 / n, -M_PI * static_cast<double>(k) / n);  // half a cell back
-      for (Eigen::Index i = 0; i < n; ++i)
-        out(i, c) += (coef * std::polar(1.0, 2.0 * M_PI * static_cast<double>(k * i) / n)).real();
-    }
-  return out;
-}
 
 }  // namespace
 
@@ -232,11 +213,11 @@ KarcherMean karcher_mean(const std::vector<SrvfCurve>& shapes, const CurveRegist
     double vertical = 0.0;
     double cost = 0.0;
   };
-  auto round = [&](const SrvfCurve& mean) {
+  auto round = [&](const SrvfCurve& mean, const std::vector<SrvfCurve>& targets) {
     Round r;
     r.shots.assign(n, {});
     template_parallel_for(n, options.threads, [&](int i, int) {
-      r.shots[i] = shoot(mean, shapes[i], registrar, options.smoothing);
+      r.shots[i] = shoot(mean, targets[i], registrar, options.smoothing);
     });
     // Summed in index order: the same mean for any number of threads.
     Points2 average = Points2::Zero(samples, 2);
@@ -248,12 +229,16 @@ KarcherMean karcher_mean(const std::vector<SrvfCurve>& shapes, const CurveRegist
     r.vertical = norm(average - r.gradient);
     return r;
   };
-  // The same point of shape space sampled half a cell later: an exact registration would give
-  // the same gradient; the difference is what the registrations on a sample grid add to it.
-  // Two independent errors of norm η differ by about √2 η. One registration round.
+  // The gradient at the same mean with every shape sampled half a sample later from its own
+  // outline (the same curves, other samples): exact registrations would give the same gradient;
+  // the difference is what registering the shapes on a sample grid adds to it. Two independent
+  // errors of norm η differ by about √2 η. One registration round.
+  std::vector<SrvfCurve> resampled;
   auto noise_at = [&](const SrvfCurve& mean, const Round& r) {
-    const Round shifted = round(srvf_curve_at_offset(mean, 0.5 / samples));
-    return norm(r.gradient - shift_back_half_cell(shifted.gradient)) / std::sqrt(2.0);
+    if (resampled.empty())
+      for (const SrvfCurve& s : shapes) resampled.push_back(srvf_curve_at_offset(s, 0.5 / samples));
+    const Round other = round(mean, resampled);
+    return norm(r.gradient - other.gradient) / std::sqrt(2.0);
   };
   double previous_gradient = options.previous_gradient;
   auto report = [&](const SrvfCurve& mean, const Points2& source, const Round& r, double step) {
@@ -286,7 +271,7 @@ KarcherMean karcher_mean(const std::vector<SrvfCurve>& shapes, const CurveRegist
     mean = prepare_srvf_curve(ClosedCurve{source}, samples);
   }
   result.iterations = options.iterations_done;
-  Round current = round(mean);
+  Round current = round(mean, shapes);
   double step = options.step;
   // A resumed run's first round repeats the last one recorded, with the step that led to it.
   KarcherRound last = report(mean, source, current, options.iterations_done > 0 ? step : 0.0);
@@ -313,7 +298,7 @@ KarcherMean karcher_mean(const std::vector<SrvfCurve>& shapes, const CurveRegist
     for (int halvings = 0; halvings <= options.max_halvings && !accepted; ++halvings) {
       Points2 polygon = preshape_polygon(exponential_map(mean.q, step * current.gradient));
       SrvfCurve candidate = prepare_srvf_curve(ClosedCurve{polygon}, samples);
-      Round next = round(candidate);
+      Round next = round(candidate, shapes);
       accepted = next.cost <= current.cost * (1.0 + 1e-12);
       if (accepted) {
         ++result.iterations;

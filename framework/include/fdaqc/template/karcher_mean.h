@@ -71,7 +71,8 @@ struct KarcherOptions {
   double step = 1.0;        ///< ε of the update (halved whenever the mean cost increases)
   /// The registrations' noise floor η of the gradient (KarcherMean::noise_floor) is measured
   /// at a mean whose |v̄_h| fell by less than `plateau_ratio` from the round before (one more
-  /// registration round, at the mean sampled half a cell later); the iteration ends with
+  /// registration round, of the shapes sampled half a sample later from their outlines,
+  /// srvf_curve_at_offset()); the iteration ends with
   /// `at_noise_floor` when |v̄_h| ≤ noise_factor · η: the gradient is then indistinguishable
   /// from the error the registrations put into it. noise_factor = 0: never measured.
   double noise_factor = 2.0;
@@ -112,8 +113,9 @@ struct KarcherMean {
   bool at_noise_floor = false;
   double gradient_norm = 0.0;  ///< |v̄_h| at `mean`
   double vertical_norm = 0.0;  ///< |v̄ − v̄_h| at `mean`
-  /// The part of |v̄_h| that is registration error, not shape: |v̄_h(A) − v̄_h(B)| / √2 for two
-  /// samplings A, B of the mean half a cell apart (NaN if KarcherOptions::noise_factor = 0).
+  /// The part of |v̄_h| that is registration error, not shape: |v̄_h(A) − v̄_h(B)| / √2 at
+  /// `mean` for two samplings A, B of the shapes half a sample apart (the same curves; NaN if
+  /// KarcherOptions::noise_factor = 0).
   double noise_floor = std::numeric_limits<double>::quiet_NaN();
   double cost = 0.0;                     ///< (1/n) Σ θ_i² at `mean`
   std::vector<double> gradient_history;  ///< |v̄_h| of every accepted registration round
