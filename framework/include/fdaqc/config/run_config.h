@@ -147,6 +147,11 @@ struct TemplateTaskOptions {
       groups;           ///< two labels for the group-mean morph (empty = the two largest)
   std::string compare;  ///< all-pairs D matrix CSV of an analyze run (rank correlation); optional
   bool figures = true;
+  /// Karcher mean: stop when the gradient is within this factor of its measured noise floor
+  /// (0 = never measured; docs/template.md)
+  double noise_factor = 2.0;
+  /// mean landmarks: RMS change per round / mean perimeter at which they stop
+  double landmark_tolerance = 1e-3;
   template <class V>
   void visit(V& v) {
     v.field("max_iterations", max_iterations, "Karcher mean: updates at most",
@@ -155,6 +160,13 @@ struct TemplateTaskOptions {
             config::Range{1e-12, 1});
     v.field("step", step, "Karcher mean: step of the exponential-map update",
             config::Range{1e-6, 1});
+    v.field("noise_factor", noise_factor,
+            "Karcher mean: stop when the gradient is within this factor of its noise floor "
+            "(0 = off)",
+            config::Range{0, 100});
+    v.field("landmark_tolerance", landmark_tolerance,
+            "mean landmarks: RMS change between rounds / mean perimeter at which they stop",
+            config::Range{1e-12, 1});
     v.field("beta", beta, "boundary weight of the joint PCA", config::Range{0, 1});
     v.field("components", components, "principal components kept", config::Range{1, 1000});
     v.field("permutations", permutations, "PERMANOVA permutations (0 = no test)",
