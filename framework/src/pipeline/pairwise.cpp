@@ -254,7 +254,12 @@ PairMapper::PairMapper(const std::vector<Specimen>& specimens, const ResolvedPip
 
 PairMapper::~PairMapper() = default;
 
-PairMapper::RegistrationCounts PairMapper::registration_counts() const { return cache_->counts(); }
+PairMapper::RegistrationCounts PairMapper::registration_counts() const {
+  RegistrationCounts c = cache_->counts();
+  c.folded_reverse = folded_reverse_.load();
+  c.folded_reverse_kept = folded_reverse_kept_.load();
+  return c;
+}
 
 RegistrationResult PairMapper::registration(int i, int j) const {
   const int a = std::min(i, j), b = std::max(i, j);
@@ -286,11 +291,22 @@ void PairMapper::map_source(const SourceWork& work,
     r.target = specimens_[static_cast<size_t>(j)].id;
     const auto start = std::chrono::steady_clock::now();
     try {
-      const PairMapping m = registration_options_.once_per_pair
-                                ? map_registered_pair(source, target, registration(i, j),
-                                                      *pipeline_.overlap_corrector, systems)
-                                : map_pair(source, target, *pipeline_.registrar,
-                                           *pipeline_.overlap_corrector, systems);
+      PairMapping m = registration_options_.once_per_pair
+                          ? map_registered_pair(source, target, registration(i, j),
+                                                *pipeline_.overlap_corrector, systems)
+                          : map_pair(source, target, *pipeline_.registrar,
+                                     *pipeline_.overlap_corrector, systems);
+      if (registration_options_.once_per_pair && registration_options_.register_folded_reverse &&
+          i > j && m.map.flipped_faces > 0) {
+        ++folded_reverse_;
+        PairMapping direct = map_registered_pair(
+            source, target, register_prepared(source, target, *pipeline_.registrar),
+            *pipeline_.overlap_corrector, systems);
+        if (direct.map.flipped_faces < m.map.flipped_faces) {
+          ++folded_reverse_kept_;
+          m = std::move(direct);
+        }
+      }
       const PairOutcome outcome{*source.specimen, *target.specimen, source.mesh.mesh,
                                 m.registration, m.map};
       r.metrics = evaluate_metrics(pipeline_, outcome, r.error);
@@ -410,7 +426,10 @@ PairwiseResult run_pairwise(const std::vector<Specimen>& specimens,
     folder->log("pairwise: one registration per pair: " + std::to_string(c.registered) +
                 " registered here (" + std::to_string(c.repeated) +
                 " again after the cache dropped them), " + std::to_string(c.derived) +
-                " reverse directions derived");
+                " reverse directions derived; " + std::to_string(c.folded_reverse) +
+                " derived maps kept flipped faces and were registered directly too, the direct "
+                "map kept for " +
+                std::to_string(c.folded_reverse_kept));
   }
   if (stop_requested()) {
     journal.close();  // every finished pair is in the journal (flushed per record)

@@ -2,6 +2,8 @@
 // the pairwise run derives j → i from i → j. With it on, d_FDA is symmetric before the matrices
 // are symmetrised and i → j is exactly the old pair; with it off every pair is the old map_pair();
 // threads and the cache budget change nothing; the option is part of the run's fingerprint.
+// With registration.register_folded_reverse (the default) a derived j → i that keeps flipped
+// faces is replaced by the direct map when that has fewer.
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <string>
@@ -32,11 +34,12 @@ fdaqc::LoadedConfig config(const std::vector<std::string>& overrides) {
 
 std::vector<fdaqc::PairRecord> run(const std::vector<fdaqc::Specimen>& specimens,
                                    const fdaqc::ResolvedPipeline& pipeline, bool once, int threads,
-                                   std::size_t cache_bytes) {
+                                   std::size_t cache_bytes, bool register_folded_reverse = false) {
   fdaqc::PairwiseOptions options;
   options.n_samples = 64;
   options.threads = threads;
   options.registration.once_per_pair = once;
+  options.registration.register_folded_reverse = register_folded_reverse;
   options.registration.cache_bytes = cache_bytes;
   return fdaqc::run_pairwise(specimens, pipeline, options, nullptr, nullptr).records;
 }
@@ -116,6 +119,29 @@ TEST_CASE("once_per_pair: symmetric d_FDA, forward pairs unchanged, off = the pa
   // forward again) give the same records.
   check_same(on, run(specimens, pipeline, true, 2, std::size_t{256} << 20));
   check_same(on, run(specimens, pipeline, true, 2, 0));
+
+  // register_folded_reverse: each derived j → i that keeps flipped faces is the direct map
+  // (the `off` record of that pair) if that has fewer flipped faces; every other record is the
+  // plain once_per_pair one.
+  CHECK(loaded.config.registration.register_folded_reverse);  // the default
+  const auto refold = run(specimens, pipeline, true, 1, std::size_t{256} << 20, true);
+  REQUIRE(refold.size() == on.size());
+  int replaced = 0, folded = 0;
+  for (size_t k = 0; k < on.size(); ++k) {
+    INFO("pair " << on[k].i << " -> " << on[k].j);
+    const bool direct =
+        on[k].i > on[k].j && on[k].flipped_faces > 0 && off[k].flipped_faces < on[k].flipped_faces;
+    folded += on[k].i > on[k].j && on[k].flipped_faces > 0 ? 1 : 0;
+    replaced += direct ? 1 : 0;
+    const auto& expected = direct ? off[k] : on[k];
+    CHECK(refold[k].flipped_faces == expected.flipped_faces);
+    CHECK(refold[k].iterations == expected.iterations);
+    CHECK(refold[k].metric("d_fda") == expected.metric("d_fda"));
+    CHECK(refold[k].metric("d_qc") == expected.metric("d_qc"));
+  }
+  CHECK(folded > 0);    // these shapes exercise the rule (a derived map with flipped faces),
+  CHECK(replaced > 0);  // and a direct map that folds less
+  check_same(refold, run(specimens, pipeline, true, 2, 0, true));
 }
 
 TEST_CASE("once_per_pair is part of the run fingerprint, the cache size is not",

@@ -233,10 +233,16 @@ struct RegistrationOptions {
   bool once_per_pair = true;
   /// Memory (MiB) for i → j results kept until their j → i is mapped; only speed depends on it.
   int pair_cache_mb = 256;
+  /// With once_per_pair: a derived j → i whose map keeps flipped faces is registered directly
+  /// too, and the map with fewer flipped faces is kept.
+  bool register_folded_reverse = true;
   template <class V>
   void visit(V& v) {
     v.field("once_per_pair", once_per_pair,
             "derive j -> i from the registration i -> j (i < j) instead of registering it");
+    v.field("register_folded_reverse", register_folded_reverse,
+            "with once_per_pair: register a derived j -> i again directly when its map keeps "
+            "flipped faces, and keep the map with fewer");
     v.field("pair_cache_mb", pair_cache_mb,
             "memory (MiB) for registrations waiting for their reverse direction (speed only)",
             config::Range{0, 1048576});

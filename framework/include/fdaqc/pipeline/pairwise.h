@@ -97,6 +97,11 @@ struct SourceWork {
 struct PairRegistrationOptions {
   /// j → i (i < j) is invert_registration() of i → j; false: both directions are registered.
   bool once_per_pair = true;
+  /// With once_per_pair: a derived j → i whose map keeps flipped faces (a warp inverted from
+  /// i → j can be steep where the DP's own j → i warp is not, and squeeze boundary samples) is
+  /// registered directly as well; the map with fewer flipped faces is kept (the derived one on
+  /// a tie), so the choice depends on the pair alone.
+  bool register_folded_reverse = true;
   /// Memory for i → j results kept until their j → i is mapped. A result dropped for lack of
   /// room is registered again when needed (the same deterministic result), so only the time
   /// depends on it.
@@ -107,6 +112,7 @@ struct PairRegistrationOptions {
 inline PairRegistrationOptions pair_registration_options(const RegistrationOptions& config) {
   PairRegistrationOptions o;
   o.once_per_pair = config.once_per_pair;
+  o.register_folded_reverse = config.register_folded_reverse;
   o.cache_bytes = static_cast<std::size_t>(config.pair_cache_mb) << 20;
   return o;
 }
@@ -144,6 +150,8 @@ class PairMapper {
     long registered = 0;
     long repeated = 0;
     long derived = 0;
+    long folded_reverse = 0;       ///< derived j → i maps registered again directly
+    long folded_reverse_kept = 0;  ///< of those, direct maps kept (fewer flipped faces)
   };
   RegistrationCounts registration_counts() const;
 
@@ -151,6 +159,7 @@ class PairMapper {
   // The registration of the ordered pair (i, j): registered, or with once_per_pair the
   // registration min → max (cached or computed here) for i < j and its inverse for i > j.
   RegistrationResult registration(int i, int j) const;
+  mutable std::atomic<long> folded_reverse_{0}, folded_reverse_kept_{0};
 
   const std::vector<Specimen>& specimens_;
   const ResolvedPipeline& pipeline_;
