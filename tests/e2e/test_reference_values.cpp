@@ -74,10 +74,13 @@ TEST_CASE("the small MPEG-7 analysis gives the stored matrices and pair table",
   CHECK(leading_columns(slurp(out / "pairs.csv"), 11) == slurp(ref / "mpeg7_small_pairs.csv"));
 
   // One registration per pair (the default; set explicitly over the preset): the pairs i → j with i
-  // < j are the stored ones, and j → i has their d_FDA.
+  // < j are the stored ones, and j → i has their d_FDA. Without re-registering the derived maps
+  // that fold (registration.register_folded_reverse, tested in [once_per_pair]), which here
+  // replaces a derived map that keeps flipped faces by its direct registration.
   const auto once = tmp.path() / "once";
   const auto r1 = fdaqc::test::run_cli("analyze '" + (tmp.path() / "run.yaml").string() +
                                        "' --threads 2 --set registration.once_per_pair=true " +
+                                       "--set registration.register_folded_reverse=false " +
                                        "--out '" + once.string() + "'");
   INFO(r1.output);
   REQUIRE(r1.exit_code == 0);
