@@ -104,66 +104,97 @@ Eigen::VectorXd erdos(const std::vector<std::vector<Edge>>& adj, const std::vect
 // adjacency order; 1/w is computed once per edge, the same value erdos() computes each
 // time), and a lane stops when its own root converges, so each root's numbers and sweep count
 // are bit-identical to erdos() for that root (tested).
+//
+// Two things keep the lanes busy without changing that arithmetic. The iteration runs over one
+// connected component at a time, on that component's nodes only: a root's numbers outside its
+// component are +∞ and never enter a denominator inside it, and the maximum |Δε| of a sweep is
+// the same over fewer nodes that were all masked out. And a lane whose root has stopped takes
+// the component's next root at once (its ε reset to erdos()'s start), instead of idling until
+// the slowest root of a fixed group of kLanes has converged: sweep counts of one graph differ by
+// 10× and more between roots.
 constexpr int kLanes = 8;
 
-struct FlatGraph {
-  std::vector<int> start, to;  // CSR: edges of node j are [start[j], start[j + 1])
+// One connected component as a CSR graph in local node numbers; `nodes` maps them back.
+struct ComponentGraph {
+  std::vector<int> nodes;      // global node of local node k, ascending
+  std::vector<int> start, to;  // edges of local node k are [start[k], start[k + 1])
   std::vector<double> w, inv_w;
   std::vector<double> strength;
 };
 
-FlatGraph flatten(const std::vector<std::vector<Edge>>& adj) {
-  FlatGraph g;
+// The components of `adj` with at least one edge, in the order of their first node; every edge
+// keeps its place in its node's adjacency list (the summation order of erdos()).
+std::vector<ComponentGraph> component_graphs(const std::vector<std::vector<Edge>>& adj,
+                                             const std::vector<int>& comp) {
   const int n = int(adj.size());
-  g.start.assign(n + 1, 0);
-  g.strength.assign(n, 0.0);
+  int n_comp = 0;
+  for (int c : comp) n_comp = std::max(n_comp, c + 1);
+  std::vector<ComponentGraph> graphs(static_cast<size_t>(n_comp));
+  std::vector<int> local(static_cast<size_t>(n), -1);
   for (int j = 0; j < n; ++j) {
-    g.start[j + 1] = g.start[j] + int(adj[j].size());
-    for (const auto& e : adj[j]) {
-      g.to.push_back(e.to);
-      g.w.push_back(e.w);
-      g.inv_w.push_back(1.0 / e.w);
-      g.strength[j] += e.w;  // the order of erdos()
+    if (adj[j].empty()) continue;  // isolated: no root, no numbers
+    ComponentGraph& g = graphs[static_cast<size_t>(comp[j])];
+    local[j] = int(g.nodes.size());
+    g.nodes.push_back(j);
+  }
+  for (ComponentGraph& g : graphs) {
+    g.start.assign(1, 0);
+    g.strength.assign(g.nodes.size(), 0.0);
+    for (size_t k = 0; k < g.nodes.size(); ++k) {
+      for (const auto& e : adj[g.nodes[k]]) {
+        g.to.push_back(local[e.to]);
+        g.w.push_back(e.w);
+        g.inv_w.push_back(1.0 / e.w);
+        g.strength[k] += e.w;  // the order of erdos()
+      }
+      g.start.push_back(int(g.to.size()));
     }
   }
-  return g;
+  graphs.erase(std::remove_if(graphs.begin(), graphs.end(),
+                              [](const ComponentGraph& g) { return g.nodes.empty(); }),
+               graphs.end());
+  return graphs;
 }
 
-// ε for the roots roots[0..count) (count ≤ kLanes); eps_to[root] receives the numbers.
-// Lane l of node j lives at [j * kLanes + l]; the inner loops over the lanes vectorise.
-__attribute__((target_clones("avx2", "default"))) void erdos_lanes(
-    const FlatGraph& g, const std::vector<int>& comp, const int* roots, int count,
-    const GenOptions& o, std::vector<Eigen::VectorXd>& eps_to, int* sweeps_out,
-    bool* converged_out) {
-  const int n = int(comp.size());
+// ε for every root of the component g (all its nodes); eps_to[root] receives the numbers of
+// all n nodes (+∞ outside the component). Lane l of local node k lives at [k * kLanes + l]; the
+// inner loops over the lanes vectorise.
+__attribute__((target_clones("avx2", "default"))) void erdos_component(
+    const ComponentGraph& g, int n, const GenOptions& o, std::vector<Eigen::VectorXd>& eps_to,
+    int* max_sweeps_used, int* unconverged) {
+  const int nc = int(g.nodes.size());
   const double inf = std::numeric_limits<double>::infinity();
-  const size_t size = static_cast<size_t>(n) * kLanes;
-  std::vector<double> eps(size), next(size);
-  // update[j * kLanes + l]: node j is updated for lane l (a running lane, not its root, in its
-  // root's component); a lane that stops clears its flags, so its numbers stay as they are.
-  std::vector<char> update(size);
-  for (int j = 0; j < n; ++j)
-    for (int l = 0; l < kLanes; ++l) {
-      const bool lane = l < count;
-      const int root = lane ? roots[l] : -1;
-      eps[j * kLanes + l] = !lane ? 1.0 : (j == root ? 0.0 : (comp[j] == comp[root] ? 1.0 : inf));
-      update[j * kLanes + l] = lane && j != root && comp[j] == comp[root];
+  const size_t size = static_cast<size_t>(nc) * kLanes;
+  // A lane that runs no root keeps ε = 1 and a zero mask: its values are computed and dropped.
+  std::vector<double> eps(size, 1.0), next(size, 1.0);
+  // mask[k * kLanes + l] = −1: local node k is updated for lane l (a running lane, not its root).
+  std::vector<long long> mask(size, 0);
+  std::array<int, kLanes> root{}, sweeps{};
+  root.fill(-1);
+  int queued = 0, running = 0;
+  auto start_root = [&](int l) {  // the next root of the component into lane l, or none
+    if (queued >= nc) {
+      root[l] = -1;
+      return;
     }
-  std::array<int, kLanes> sweeps{};
-  std::array<bool, kLanes> done{}, running{};
-  for (int l = 0; l < count; ++l) running[l] = true;
-  int left = count;
+    root[l] = queued++;
+    sweeps[l] = 0;
+    for (int k = 0; k < nc; ++k) {
+      eps[static_cast<size_t>(k) * kLanes + l] = k == root[l] ? 0.0 : 1.0;
+      mask[static_cast<size_t>(k) * kLanes + l] = k == root[l] ? 0 : -1;
+    }
+    ++running;
+  };
+  for (int l = 0; l < kLanes; ++l) start_root(l);
   // GCC vector types (4 doubles; two of them per node): explicit, because the compiler does
   // not vectorise the lane loop on its own. Element-wise IEEE operations, as in erdos().
   typedef double V4 __attribute__((vector_size(32)));
   typedef long long M4 __attribute__((vector_size(32)));
-  std::vector<long long> mask(size);
-  while (left > 0) {
-    for (size_t k = 0; k < size; ++k) mask[k] = update[k] ? -1 : 0;
+  while (running > 0) {
     V4 change0 = {}, change1 = {};
-    for (int j = 0; j < n; ++j) {
+    for (int k = 0; k < nc; ++k) {
       V4 denom0 = {}, denom1 = {};
-      for (int e = g.start[j]; e < g.start[j + 1]; ++e) {
+      for (int e = g.start[k]; e < g.start[k + 1]; ++e) {
         const double* ek = &eps[static_cast<size_t>(g.to[e]) * kLanes];
         const double w = g.w[e], iw = g.inv_w[e];
         V4 x0, x1;
@@ -172,19 +203,19 @@ __attribute__((target_clones("avx2", "default"))) void erdos_lanes(
         denom0 += w / (x0 + iw);
         denom1 += w / (x1 + iw);
       }
-      const size_t at = static_cast<size_t>(j) * kLanes;
-      const double sj = g.strength[j];
+      const size_t at = static_cast<size_t>(k) * kLanes;
+      const double sk = g.strength[k];
       M4 u0, u1;
       std::memcpy(&u0, &mask[at], sizeof u0);
       std::memcpy(&u1, &mask[at + 4], sizeof u1);
       V4 e0, e1;
       std::memcpy(&e0, &eps[at], sizeof e0);
       std::memcpy(&e1, &eps[at + 4], sizeof e1);
-      const V4 value0 = sj / denom0, value1 = sj / denom1;
+      const V4 value0 = sk / denom0, value1 = sk / denom1;
       const V4 n0 = u0 ? value0 : e0, n1 = u1 ? value1 : e1;
       std::memcpy(&next[at], &n0, sizeof n0);
       std::memcpy(&next[at + 4], &n1, sizeof n1);
-      // |value − ε| where updated, 0 elsewhere (ε may be +inf there: no inf − inf).
+      // |value − ε| where updated, 0 elsewhere.
       const V4 zero = {};
       V4 d0 = value0 - e0, d1 = value1 - e1;
       d0 = d0 < zero ? -d0 : d0;
@@ -198,24 +229,21 @@ __attribute__((target_clones("avx2", "default"))) void erdos_lanes(
     std::memcpy(change, &change0, sizeof change0);
     std::memcpy(change + 4, &change1, sizeof change1);
     eps.swap(next);
-    for (int l = 0; l < count; ++l) {
-      if (!running[l]) continue;
+    for (int l = 0; l < kLanes; ++l) {
+      if (root[l] < 0) continue;
       ++sweeps[l];
       const bool stop = change[l] < o.tolerance;
-      if (stop || sweeps[l] >= o.max_sweeps) {
-        done[l] = stop;
-        running[l] = false;
-        --left;
-        for (int j = 0; j < n; ++j) update[static_cast<size_t>(j) * kLanes + l] = 0;
-      }
+      if (!stop && sweeps[l] < o.max_sweeps) continue;
+      Eigen::VectorXd& out = eps_to[static_cast<size_t>(g.nodes[static_cast<size_t>(root[l])])];
+      out.setConstant(n, inf);
+      for (int k = 0; k < nc; ++k)
+        out[g.nodes[static_cast<size_t>(k)]] = eps[static_cast<size_t>(k) * kLanes + l];
+      *max_sweeps_used = std::max(*max_sweeps_used, sweeps[l]);
+      if (!stop) ++*unconverged;
+      --running;
+      for (int k = 0; k < nc; ++k) mask[static_cast<size_t>(k) * kLanes + l] = 0;
+      start_root(l);
     }
-  }
-  for (int l = 0; l < count; ++l) {
-    Eigen::VectorXd& out = eps_to[roots[l]];
-    out.resize(n);
-    for (int j = 0; j < n; ++j) out[j] = eps[static_cast<size_t>(j) * kLanes + l];
-    sweeps_out[l] = sweeps[l];
-    converged_out[l] = done[l];
   }
 }
 
@@ -224,21 +252,9 @@ std::vector<Eigen::VectorXd> erdos_all(const std::vector<std::vector<Edge>>& adj
                                        const std::vector<int>& comp, const GenOptions& o,
                                        int* max_sweeps_used, int* unconverged) {
   const int n = int(adj.size());
-  const FlatGraph g = flatten(adj);
   std::vector<Eigen::VectorXd> eps_to(static_cast<size_t>(n));
-  std::vector<int> roots;
-  for (int m = 0; m < n; ++m)
-    if (!adj[m].empty()) roots.push_back(m);
-  for (size_t first = 0; first < roots.size(); first += kLanes) {
-    const int count = int(std::min<size_t>(kLanes, roots.size() - first));
-    int sweeps[kLanes];
-    bool converged[kLanes];
-    erdos_lanes(g, comp, roots.data() + first, count, o, eps_to, sweeps, converged);
-    for (int l = 0; l < count; ++l) {
-      *max_sweeps_used = std::max(*max_sweeps_used, sweeps[l]);
-      if (!converged[l]) ++*unconverged;
-    }
-  }
+  for (const ComponentGraph& g : component_graphs(adj, comp))
+    erdos_component(g, n, o, eps_to, max_sweeps_used, unconverged);
   return eps_to;
 }
 

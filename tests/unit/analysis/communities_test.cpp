@@ -210,39 +210,52 @@ TEST_CASE("GEN fracture repair counts each inside edge once", "[analysis]") {
 
 TEST_CASE("Erdős numbers for all roots at once equal the one-root iteration bit for bit",
           "[analysis]") {
-  // Random weighted graphs with 19 nodes (more than two lane groups, the last one partial),
-  // two components and an isolated node, so lanes stop at different sweeps and some lanes
-  // compute numbers for nodes outside their root's component.
-  for (unsigned seed : {1u, 7u, 42u}) {
-    std::srand(seed);
-    const int n = 19;
-    Eigen::MatrixXd w = Eigen::MatrixXd::Zero(n, n);
-    for (int i = 0; i < n; ++i)
-      for (int j = i + 1; j < n; ++j) {
-        if (i == 5 || j == 5) continue;      // node 5 isolated
-        if ((i < 12) != (j < 12)) continue;  // components {0..11}\{5}, {12..18}
-        if (std::rand() % 3 == 0) continue;  // sparse
-        w(i, j) = w(j, i) = 0.05 + double(std::rand() % 1000) / 250.0;
-      }
-    for (double tol : {0.005, 1e-9}) {
-      GenOptions o;
-      o.tolerance = tol;
-      int max_used = 0;
-      const Eigen::MatrixXd all = generalized_erdos_numbers_all(w, o, &max_used);
-      int max_single = 0;
-      for (int m = 0; m < n; ++m) {
-        int sweeps = 0;
-        const Eigen::VectorXd one = generalized_erdos_numbers(w, m, o, &sweeps);
-        if (m != 5) max_single = std::max(max_single, sweeps);
-        for (int j = 0; j < n; ++j) {
-          INFO("seed " << seed << " tol " << tol << " root " << m << " node " << j);
-          if (std::isinf(one[j]))
-            CHECK(std::isinf(all(m, j)));
-          else
-            CHECK(all(m, j) == one[j]);  // exact: the same arithmetic in the same order
+  // Random weighted graphs: 19 nodes (more than two lanes' worth of roots, the last lane group
+  // partial) with two components and an isolated node, and 45 nodes in three components, so
+  // lanes stop at different sweeps and take the next root of their component at once; with a
+  // tight tolerance and a small sweep cap some roots stop at the cap.
+  struct Case {
+    int n;
+    std::vector<int> cuts;  // component boundaries: nodes [cuts[k], cuts[k+1])
+  };
+  for (const Case& g : {Case{19, {0, 12, 19}}, Case{45, {0, 9, 30, 45}}}) {
+    auto component = [&](int i) {
+      int k = 0;
+      while (i >= g.cuts[k + 1]) ++k;
+      return k;
+    };
+    for (unsigned seed : {1u, 7u, 42u}) {
+      std::srand(seed);
+      const int n = g.n;
+      Eigen::MatrixXd w = Eigen::MatrixXd::Zero(n, n);
+      for (int i = 0; i < n; ++i)
+        for (int j = i + 1; j < n; ++j) {
+          if (i == 5 || j == 5) continue;              // node 5 isolated
+          if (component(i) != component(j)) continue;  // the components
+          if (std::rand() % 3 == 0) continue;          // sparse
+          w(i, j) = w(j, i) = 0.05 + double(std::rand() % 1000) / 250.0;
         }
+      for (auto [tol, cap] : {std::pair{0.005, 6000}, std::pair{1e-9, 6000}, std::pair{1e-12, 9}}) {
+        GenOptions o;
+        o.tolerance = tol;
+        o.max_sweeps = cap;
+        int max_used = 0;
+        const Eigen::MatrixXd all = generalized_erdos_numbers_all(w, o, &max_used);
+        int max_single = 0;
+        for (int m = 0; m < n; ++m) {
+          int sweeps = 0;
+          const Eigen::VectorXd one = generalized_erdos_numbers(w, m, o, &sweeps);
+          if (m != 5) max_single = std::max(max_single, sweeps);
+          for (int j = 0; j < n; ++j) {
+            INFO("n " << n << " seed " << seed << " tol " << tol << " root " << m << " node " << j);
+            if (std::isinf(one[j]))
+              CHECK(std::isinf(all(m, j)));
+            else
+              CHECK(all(m, j) == one[j]);  // exact: the same arithmetic in the same order
+          }
+        }
+        CHECK(max_used == max_single);
       }
-      CHECK(max_used == max_single);
     }
   }
 }
