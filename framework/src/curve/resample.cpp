@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "fdaqc/core/errors.h"
@@ -70,17 +71,24 @@ ClosedCurve ArcLengthSampler::sample(int n, double offset) const {
   offset -= std::floor(offset);
   ClosedCurve out;
   out.points.resize(n, 2);
+  const double* cum = cum_.data();
+  Eigen::Index above = 0;  // first index with cum[above] > s (std::upper_bound), m + 1 if none
+  double previous = std::numeric_limits<double>::infinity();
   for (int k = 0; k < n; ++k) {
     // Same arithmetic as resample_arc_length() at offset 0, so integer offsets of an
     // arc-length polygon reproduce its samples.
     double t = offset + static_cast<double>(k) / static_cast<double>(n);
     if (t >= 1.0) t -= 1.0;
     const double s = total * t;
-    // Segment h with cum_[h] <= s < cum_[h+1].
-    Eigen::Index h = static_cast<Eigen::Index>(
-                         std::upper_bound(cum_.data(), cum_.data() + m + 1, s) - cum_.data()) -
-                     1;
-    h = std::clamp<Eigen::Index>(h, 0, m - 1);
+    // Segment h with cum_[h] <= s < cum_[h+1]. s rises with k apart from one wrap, so the
+    // upper bound is searched after a wrap and otherwise walked forward from the last one (the
+    // same index std::upper_bound gives, at O(1) per sample on dense outlines).
+    if (s < previous)
+      above = std::upper_bound(cum, cum + m + 1, s) - cum;
+    else
+      while (above <= m && cum[above] <= s) ++above;
+    previous = s;
+    Eigen::Index h = std::clamp<Eigen::Index>(above - 1, 0, m - 1);
     const double len = cum_[h + 1] - cum_[h];
     const double f = len > 0.0 ? std::clamp((s - cum_[h]) / len, 0.0, 1.0) : 0.0;
     out.points.row(k) = (1.0 - f) * curve_.points.row(h) + f * curve_.points.row((h + 1) % m);

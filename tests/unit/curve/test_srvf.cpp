@@ -2,6 +2,7 @@
 // preparation.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 
 #include "fdaqc/core/errors.h"
@@ -104,4 +105,46 @@ TEST_CASE("prepare_srvf_curve normalises, orients CCW and caches the FFT", "[cur
   line.points.resize(3, 2);
   line.points << 0, 0, 1, 1, 2, 2;
   CHECK_THROWS_AS(prepare_srvf_curve(line, 32), InputError);
+}
+
+TEST_CASE("ArcLengthSampler: the walked segment search gives the binary search's samples",
+          "[srvf]") {
+  // An irregular polygon with a repeated vertex (a zero-length edge): the sampler walks the
+  // segments forward between wraps; every sample must be the one the per-sample upper bound
+  // on the cumulative lengths gives, bit for bit.
+  ClosedCurve c;
+  const int m = 37;
+  c.points.resize(m, 2);
+  for (int i = 0; i < m; ++i) {
+    const double a = 2.0 * M_PI * (i + 0.3 * std::sin(1.7 * i)) / m;
+    const double r = 1.0 + 0.25 * std::cos(3.0 * a);
+    c.points.row(i) << r * std::cos(a), r * std::sin(a);
+  }
+  c.points.row(11) = c.points.row(10);
+  Eigen::VectorXd cum(m + 1);
+  cum[0] = 0.0;
+  for (int k = 0; k < m; ++k)
+    cum[k + 1] = cum[k] + (c.points.row((k + 1) % m) - c.points.row(k)).norm();
+  const ArcLengthSampler sampler(c);
+  for (int n : {5, 64, 200}) {
+    for (double offset : {0.0, 0.013, 0.5, 0.99997, -2.375, 7.25}) {
+      const ClosedCurve s = sampler.sample(n, offset);
+      double o = offset - std::floor(offset);
+      for (int k = 0; k < n; ++k) {
+        double t = o + static_cast<double>(k) / static_cast<double>(n);
+        if (t >= 1.0) t -= 1.0;
+        const double at = cum[m] * t;
+        Eigen::Index h = std::upper_bound(cum.data(), cum.data() + m + 1, at) - cum.data() - 1;
+        h = std::clamp<Eigen::Index>(h, 0, m - 1);
+        const double len = cum[h + 1] - cum[h];
+        const double f = len > 0.0 ? std::clamp((at - cum[h]) / len, 0.0, 1.0) : 0.0;
+        const Eigen::RowVector2d p = (1.0 - f) * c.points.row(h) + f * c.points.row((h + 1) % m);
+        INFO("n " << n << " offset " << offset << " sample " << k);
+        CHECK(s.points(k, 0) == p(0));
+        CHECK(s.points(k, 1) == p(1));
+      }
+    }
+  }
+  const ClosedCurve zero = sampler.sample(64, 0.0);
+  CHECK((zero.points - resample_arc_length(c, 64).points).cwiseAbs().maxCoeff() < 1e-14);
 }

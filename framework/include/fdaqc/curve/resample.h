@@ -20,7 +20,8 @@ class ArcLengthSampler {
   /// Throws InputError for fewer than 2 points or a zero / non-finite length.
   explicit ArcLengthSampler(const ClosedCurve& curve);
   /// `n` points equally spaced in arc length, the first at normalised arc parameter `offset`
-  /// (any real; wraps). offset = 0 reproduces resample_arc_length(curve, n). O(n log M).
+  /// (any real; wraps). offset = 0 reproduces resample_arc_length(curve, n) to rounding.
+  /// O(n + M).
   ClosedCurve sample(int n, double offset) const;
   double length() const { return cum_[cum_.size() - 1]; }
 
