@@ -1,8 +1,13 @@
 // fdaqc_bench: one executable for every benchmark (docs/method.md §9). Each benchmark file defines
 // one entry `int bench_<name>(int argc, char** argv)`; add yours to the table below.
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
+#include <fstream>
 #include <string>
+#include <thread>
+
+#include "fdaqc/curve/dp.h"
 
 int bench_registration(int argc, char** argv);
 int bench_lbs(int argc, char** argv);
@@ -33,6 +38,36 @@ const Entry kEntries[] = {
      "and 28 bee wings (docs/template.md)"},
 };
 
+// The first value of `key` in /proc/cpuinfo ("" where there is none, e.g. not Linux).
+std::string cpuinfo(const std::string& key) {
+  std::ifstream in("/proc/cpuinfo");
+  for (std::string line; std::getline(in, line);) {
+    if (line.compare(0, key.size(), key) != 0) continue;
+    const auto colon = line.find(':');
+    if (colon == std::string::npos) continue;
+    const auto first = line.find_first_not_of(" \t", colon + 1);
+    return first == std::string::npos ? "" : line.substr(first);
+  }
+  return "";
+}
+
+// One line saying where the figures below come from: a figure without its machine cannot be
+// compared (the same command differs by 2× between CPU generations of one cloud model name).
+void print_machine() {
+  const std::string model = cpuinfo("model name");
+  const std::string family = cpuinfo("cpu family"), cpu_model = cpuinfo("model");
+  const std::string mhz = cpuinfo("cpu MHz");
+  double load = -1.0;
+  std::ifstream("/proc/loadavg") >> load;
+  std::printf("machine: %s", model.empty() ? "unknown CPU" : model.c_str());
+  if (!family.empty()) std::printf(" (family %s, model %s)", family.c_str(), cpu_model.c_str());
+  if (!mhz.empty()) std::printf(", %s MHz", mhz.c_str());
+  std::printf(", %u logical CPUs, DP kernel %s", std::thread::hardware_concurrency(),
+              fdaqc::DpKernel::isa_name(fdaqc::DpKernel().isa()));
+  if (load >= 0.0) std::printf(", load average %.2f at the start", load);
+  std::printf("\n\n");
+}
+
 void usage() {
   std::printf("usage: fdaqc_bench <benchmark> [options]\n\nbenchmarks:\n");
   for (const Entry& e : kEntries) std::printf("  %-14s %s\n", e.name, e.summary);
@@ -46,7 +81,10 @@ int main(int argc, char** argv) {
     return argc < 2 ? 1 : 0;
   }
   for (const Entry& e : kEntries)
-    if (std::string(argv[1]) == e.name) return e.run(argc - 1, argv + 1);
+    if (std::string(argv[1]) == e.name) {
+      print_machine();
+      return e.run(argc - 1, argv + 1);
+    }
   std::fprintf(stderr, "unknown benchmark '%s'\n", argv[1]);
   usage();
   return 1;
