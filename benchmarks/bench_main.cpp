@@ -1,11 +1,15 @@
 // fdaqc_bench: one executable for every benchmark (docs/method.md §9). Each benchmark file defines
 // one entry `int bench_<name>(int argc, char** argv)`; add yours to the table below.
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
 #include <fstream>
+#include <random>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "fdaqc/curve/dp.h"
 
@@ -51,6 +55,32 @@ std::string cpuinfo(const std::string& key) {
   return "";
 }
 
+// Speed probe: median thread CPU time of one full-grid DP (N = 200, M = 7, a fixed random Gram).
+// The same binary on the same cloud machine kind was measured at 0.72 and 1.47 ms per DP an
+// hour apart (the host's clock and neighbours), so every run states its probe at the start and
+// at the end, and figures of runs with different probes are compared after scaling.
+double probe_dp_ms() {
+  const int n = 200;
+  std::mt19937 rng(1);
+  std::normal_distribution<float> d(0.0f, 1.0f);
+  std::vector<float> g(static_cast<std::size_t>(n) * n);
+  for (auto& x : g) x = d(rng);
+  const fdaqc::DpKernel kernel(7);
+  fdaqc::DpWorkspace ws;
+  fdaqc::DpPath path;
+  kernel.solve(g.data(), n, n, nullptr, ws, path);  // warm-up, and the Gram in place
+  std::vector<double> ms;
+  for (int r = 0; r < 15; ++r) {
+    timespec a{}, b{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &a);
+    kernel.solve_prepared(n, nullptr, ws, path);
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &b);
+    ms.push_back((b.tv_sec - a.tv_sec) * 1e3 + (b.tv_nsec - a.tv_nsec) * 1e-6);
+  }
+  std::nth_element(ms.begin(), ms.begin() + 7, ms.end());
+  return ms[7];
+}
+
 // One line saying where the figures below come from: a figure without its machine cannot be
 // compared (the same command differs by 2× between CPU generations of one cloud model name).
 void print_machine() {
@@ -65,7 +95,7 @@ void print_machine() {
   std::printf(", %u logical CPUs, DP kernel %s", std::thread::hardware_concurrency(),
               fdaqc::DpKernel::isa_name(fdaqc::DpKernel().isa()));
   if (load >= 0.0) std::printf(", load average %.2f at the start", load);
-  std::printf("\n\n");
+  std::printf("; speed probe: one DP (N = 200, M = 7) %.3f ms\n\n", probe_dp_ms());
 }
 
 void usage() {
@@ -83,7 +113,9 @@ int main(int argc, char** argv) {
   for (const Entry& e : kEntries)
     if (std::string(argv[1]) == e.name) {
       print_machine();
-      return e.run(argc - 1, argv + 1);
+      const int status = e.run(argc - 1, argv + 1);
+      std::printf("\nspeed probe at the end: one DP (N = 200, M = 7) %.3f ms\n", probe_dp_ms());
+      return status;
     }
   std::fprintf(stderr, "unknown benchmark '%s'\n", argv[1]);
   usage();
