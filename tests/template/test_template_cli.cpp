@@ -102,6 +102,29 @@ TEST_CASE("fdaqc template refuses a group label no specimen has", "[e2e][templat
   CHECK_THAT(r.output, Catch::Contains("template.groups: no specimen has the label 'A'"));
 }
 
+TEST_CASE("fdaqc template names a comparison matrix it cannot open before any work",
+          "[e2e][template][cli]") {
+  fdaqc::test::TempDir dir("template-cli");
+  // A manifest whose images do not exist either: the error must be the matrix's, which is
+  // checked before the outlines are loaded (else the missing image would be reported).
+  fs::create_directories(dir.path() / "input");
+  std::ofstream(dir.path() / "input" / "manifest.csv")
+      << "id,outline,label\na,a.png,A\nb,b.png,A\nc,c.png,B\n";
+  const fs::path missing = dir.path() / "no-such-matrix.csv";
+  const fs::path out = dir.path() / "run";
+  const auto r = fdaqc::test::run_cli(
+      "template configs/examples/kew_leaves_template.yaml --set template.compare=" +
+      missing.string() + " --set dataset.manifest=" +
+      (dir.path() / "input" / "manifest.csv").string() + " --out " + out.string());
+  INFO(r.output);
+  CHECK(r.exit_code == 1);
+  CHECK_THAT(r.output, Catch::Contains("template.compare: cannot open matrix file '" +
+                                       missing.string() + "'"));
+  CHECK_THAT(r.output, !Catch::Contains("a.png"));
+  CHECK_FALSE(fs::exists(out / "template_maps.journal.jsonl"));
+  CHECK_FALSE(fs::exists(out / "mean_outline.csv"));
+}
+
 namespace {
 
 std::string file_text(const fs::path& p) {

@@ -332,6 +332,13 @@ TemplateSummary run_template(const LoadedConfig& loaded, const ResolvedPipeline&
   const TemplateTaskOptions& o = c.template_;
   const std::string manifest = resolve_path(loaded, c.dataset.manifest);
   if (manifest.empty()) throw ConfigError(loaded.file + ": dataset.manifest is not set");
+  // A comparison matrix that cannot be opened fails before the outlines are loaded (traced
+  // images take seconds); its content is checked against the specimens below.
+  if (!o.compare.empty()) {
+    const std::string path = resolve_path(loaded, o.compare);
+    if (!std::ifstream(path))
+      throw IOError(loaded.file + ": template.compare: cannot open matrix file '" + path + "'");
+  }
   io::DatasetReport report;
   const std::vector<Specimen> specimens = io::load_dataset(manifest, c.dataset.loading, &report);
   for (const auto& line : report.lines()) folder.log(line);
