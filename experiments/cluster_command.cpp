@@ -124,8 +124,7 @@ void add_cluster_command(CLI::App& app) {
                   "(analysis.non_bijective)")
       ->check(CLI::ExistingFile);
   cmd->add_option("--out", request.out, "Run folder")->required();
-  cmd->add_option("--set", request.sets, "Override a config key: --set clusterer.type=spectral")
-      ->take_all();
+  add_set_option(cmd, request.sets, "Override a config key: --set clusterer.type=spectral");
   cmd->add_option("--threads", request.threads,
                   "Worker threads of the nested leave-one-out (0 = all cores; default: the "
                   "config's threads)")

@@ -88,9 +88,8 @@ void add_export_outlines_command(CLI::App& app) {
                   "traced)")
       ->check(CLI::Range(0, 1000000));
   cmd->add_option("--out", request.out, "Folder for the exported files")->required();
-  cmd->add_option("--set", request.sets,
-                  "Override a config key, e.g. dataset.loading.image.preset=bee_wing")
-      ->take_all();
+  add_set_option(cmd, request.sets,
+                 "Override a config key, e.g. dataset.loading.image.preset=bee_wing");
   cmd->add_flag("--force", request.force, "Replace an earlier export in --out DIR");
   cmd->callback([] {
     if (samples > 0 && samples < 3)

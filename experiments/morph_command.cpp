@@ -36,7 +36,7 @@ void add_morph_command(CLI::App& app) {
       cmd->add_option("--steps", r.steps, "Number of steps K (frames at tau = k/K; default 5)");
   cmd->add_option("--config", r.config, "Config choosing the plugins (registrar, mesher, ...)")
       ->check(CLI::ExistingFile);
-  cmd->add_option("--set", r.sets, "Override a config key, e.g. dataset.n_samples=300")->take_all();
+  add_set_option(cmd, r.sets, "Override a config key, e.g. dataset.n_samples=300");
   cmd->add_flag("--json", r.json, "Print the JSON summary");
   cmd->add_option("--out", r.out, "Run folder for meshes, fields and figures")->required();
   cmd->add_flag("--force", r.force, "Replace the earlier run in --out DIR");

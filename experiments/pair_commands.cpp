@@ -61,8 +61,7 @@ void add_register_command(CLI::App& app) {
   cmd->add_option("--registrar", r.registrar, "Registrar plugin (default shift_sparse_dp)");
   cmd->add_option("--config", r.config, "Config to take the registrar and dataset options from")
       ->check(CLI::ExistingFile);
-  cmd->add_option("--set", r.sets, "Override a config key, e.g. registrar.params.max_step=4")
-      ->take_all();
+  add_set_option(cmd, r.sets, "Override a config key, e.g. registrar.params.max_step=4");
   cmd->add_flag("--json", r.json, "Print one JSON object");
   cmd->add_option("--out", r.out, "Folder for the correspondence figure and CSV");
   cmd->add_flag("--force", r.force, "Replace the earlier run in --out DIR");
@@ -143,8 +142,7 @@ void add_map_command(CLI::App& app) {
   cmd->add_option("target", r.target, "Outline file, image, or manifest.csv#id")->required();
   cmd->add_option("--config", r.config, "Config choosing the plugins (registrar, mesher, ...)")
       ->check(CLI::ExistingFile);
-  cmd->add_option("--set", r.sets, "Override a config key, e.g. dataset.use_landmarks=false")
-      ->take_all();
+  add_set_option(cmd, r.sets, "Override a config key, e.g. dataset.use_landmarks=false");
   cmd->add_flag("--json", r.json, "Print a JSON summary");
   cmd->add_option("--out", r.out, "Run folder for meshes, fields and figures")->required();
   cmd->add_flag("--force", r.force, "Replace the earlier run in --out DIR");

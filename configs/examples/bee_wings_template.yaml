@@ -3,8 +3,8 @@
 # configuration, every wing is mapped from it with the landmarks as hard constraints, then the
 # morphospace, PERMANOVA, LOO 1-NN and the morph between the AT and ES group means.
 #   fdaqc template configs/examples/bee_wings_template.yaml --threads 2 --out runs/bee_template
-# Paths, also those given
-# with --set, are relative to this file, hence $PWD/.
+# Paths in this file are relative to it; a relative path given with --set is read from the
+# current folder.
 task: template
 dataset:
   manifest: ../../data/bee_wings/manifest.csv

@@ -5,9 +5,9 @@
 #   fdaqc template configs/examples/kew_leaves_template.yaml --threads 2 --out runs/kew_template
 # With the all-pairs D of `fdaqc run configs/experiments/kew_leaves_analysis.yaml --out
 # runs/kew_leaves_analysis`, add
-#   --set template.compare=$PWD/runs/kew_leaves_analysis/matrices/d_combined_best_beta.csv
-# for the rank correlation of the template dissimilarity with it. Paths, also those given
-# with --set, are relative to this file, hence $PWD/.
+#   --set template.compare=runs/kew_leaves_analysis/matrices/d_combined_best_beta.csv
+# for the rank correlation of the template dissimilarity with it. Paths in this file are
+# relative to it; a relative path given with --set is read from the current folder.
 task: template
 dataset:
   manifest: ../../data/kew_leaves/manifest.csv

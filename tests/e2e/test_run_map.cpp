@@ -60,6 +60,18 @@ TEST_CASE("fdaqc run maps the pair a map config names", "[e2e][map]") {
     CHECK(a["d_qc"] == b["d_qc"]);
     CHECK(a["target"] == "Heart-1");
   }
+  SECTION("a relative manifest given with --set is read from the current folder") {
+    // The command runs in the source folder; configs/experiments/data/... does not exist, so
+    // reading the path against the config file's folder would fail.
+    const auto out = tmp.path() / "cwd";
+    const auto r = run_cli(
+        "run configs/experiments/tiny_map.yaml --set dataset.manifest=data/mpeg7/manifest.csv "
+        "--out '" +
+        out.string() + "'");
+    INFO(r.output);
+    REQUIRE(r.exit_code == 0);
+    CHECK(read_json(out / "summary.json")["target"] == "Heart-1");
+  }
   SECTION("an unknown specimen id is a one-line error naming it") {
     const auto r = run_cli(
         "run configs/experiments/tiny_map.yaml --set map.target=No_Such_Shape "
