@@ -167,9 +167,9 @@ void write_mds_figure(const analysis::MdsResult& mds, const std::vector<std::str
     return std::string(s);
   };
   p.set_axes(true).set_grid(true).set_equal_aspect(true).set_x_label(axis(0)).set_y_label(axis(1));
-  // Label names go just above the top vertex of their hull, drawn over the markers.
+  // Label names go just above the top vertex of their hull, drawn over the markers, moved
+  // where two would overlap (neighbouring species) or leave the plot.
   std::vector<std::pair<Vec2, std::string>> hull_names;
-  const double lift = 0.035 * std::max(1e-12, xy.col(1).maxCoeff() - xy.col(1).minCoeff());
   if (options.mds_hulls) {
     int n_labels = 0;
     for (int l : labels) n_labels = std::max(n_labels, l + 1);
@@ -186,8 +186,7 @@ void write_mds_figure(const analysis::MdsResult& mds, const std::vector<std::str
       if (hull.rows() >= 2 && static_cast<size_t>(l) < label_names.size()) {
         Eigen::Index top = 0;
         hull.col(1).maxCoeff(&top);
-        hull_names.push_back(
-            {hull.row(top).transpose() + Vec2(0.0, lift), label_names[static_cast<size_t>(l)]});
+        hull_names.push_back({hull.row(top).transpose(), label_names[static_cast<size_t>(l)]});
       }
     }
   }
@@ -249,7 +248,15 @@ void write_mds_figure(const analysis::MdsResult& mds, const std::vector<std::str
   }
   viz::scatter_by_category(p, xy, labels, color_category, label_names, cluster_names, "label",
                            "cluster: size (labels)", 9.0, palette);
-  for (const auto& [at, name] : hull_names) p.text(at, name, {.color = viz::colors::dark_grey});
+  if (!hull_names.empty()) {
+    Points2 anchors(static_cast<Eigen::Index>(hull_names.size()), 2);
+    std::vector<std::string> names;
+    for (size_t k = 0; k < hull_names.size(); ++k) {
+      anchors.row(static_cast<Eigen::Index>(k)) = hull_names[k].first.transpose();
+      names.push_back(hull_names[k].second);
+    }
+    p.name_labels(anchors, names, {.color = viz::colors::dark_grey});
+  }
   if (options.mds_ids) p.labels(xy, ids, {.font_size = 9.0});
   save_figure(fig, stem, figures);
 }

@@ -69,6 +69,9 @@ struct LabelsItem {
   LabelStyle style;
   double clearance = 0;
   bool radial = true;  // false: centred on the anchor
+  // Centred above the anchor, each text moved to the nearest spot (up or down in steps of its
+  // height, then sideways) where it overlaps no text placed before it and stays in the plot.
+  bool avoid_overlap = false;
 };
 struct SegmentsItem {
   Points2 from, to;

@@ -52,8 +52,89 @@ void draw_one(const Painter& p, const PanelLayout& L, const PointsItem& it) {
   }
 }
 
+// Centres for texts of size w[i] × h[i] px wanted at want[i]: the candidate nearest to the
+// wanted spot (shifts by quarters of the text's width and whole heights, up to a width and six
+// heights away) whose box, 2 px apart, meets no box placed before it and lies in `plot`; the
+// wanted spot moved into `plot` if none does.
+std::vector<Vec2> place_without_overlap(const std::vector<Vec2>& want, const std::vector<double>& w,
+                                        const std::vector<double>& h, const Rect& plot) {
+  struct Box {
+    double x0, y0, x1, y1;
+  };
+  std::vector<Box> placed;
+  std::vector<Vec2> out;
+  auto box_at = [&](const Vec2& c, size_t i) {
+    return Box{c.x() - 0.5 * w[i] - 1.0, c.y() - 0.5 * h[i] - 1.0, c.x() + 0.5 * w[i] + 1.0,
+               c.y() + 0.5 * h[i] + 1.0};
+  };
+  auto inside = [&](const Box& b) {
+    return b.x0 >= plot.x && b.x1 <= plot.x + plot.w && b.y0 >= plot.y && b.y1 <= plot.y + plot.h;
+  };
+  auto clamp_into = [&](Vec2 c, size_t i) {
+    const double hw = 0.5 * w[i] + 1.0, hh = 0.5 * h[i] + 1.0;
+    if (plot.w > 2 * hw) c.x() = std::clamp(c.x(), plot.x + hw, plot.x + plot.w - hw);
+    if (plot.h > 2 * hh) c.y() = std::clamp(c.y(), plot.y + hh, plot.y + plot.h - hh);
+    return c;
+  };
+  for (size_t i = 0; i < want.size(); ++i) {
+    std::vector<Vec2> shifts;
+    for (int kx = -4; kx <= 4; ++kx)
+      for (int ky = -6; ky <= 6; ++ky) shifts.emplace_back(0.25 * kx * w[i], ky * h[i]);
+    std::stable_sort(shifts.begin(), shifts.end(), [](const Vec2& a, const Vec2& b) {
+      return a.squaredNorm() < b.squaredNorm();
+    });
+    const Vec2 base = clamp_into(want[i], i);
+    Vec2 chosen = base;
+    for (const Vec2& d : shifts) {
+      const Vec2 c = base + d;
+      const Box b = box_at(c, i);
+      if (!inside(b)) continue;
+      bool free = true;
+      for (const Box& o : placed)
+        free = free && (b.x1 <= o.x0 || o.x1 <= b.x0 || b.y1 <= o.y0 || o.y1 <= b.y0);
+      if (free) {
+        chosen = c;
+        break;
+      }
+    }
+    placed.push_back(box_at(chosen, i));
+    out.push_back(chosen);
+  }
+  return out;
+}
+
 void draw_one(const Painter& p, const PanelLayout& L, const LabelsItem& it) {
   const double size = it.style.font_size > 0 ? it.style.font_size : p.tick_fs();
+  if (it.avoid_overlap) {
+    std::vector<Vec2> want;
+    std::vector<double> w, h;
+    for (Eigen::Index i = 0; i < it.anchors.rows(); ++i) {
+      const auto k = static_cast<size_t>(i);
+      w.push_back(p.width(it.texts[k], size, it.style.bold));
+      h.push_back(1.2 * size);
+      want.push_back(L.page(it.anchors(i, 0), it.anchors(i, 1)) - Vec2(0.0, 0.5 * h.back() + 6.0));
+    }
+    const std::vector<Vec2> at = place_without_overlap(want, w, h, L.plot);
+    // A name moved away from its spot gets a thin leader from its box to its anchor, so that
+    // it still points at its group.
+    cairo_t* cr = p.cr();
+    for (size_t i = 0; i < at.size(); ++i) {
+      if ((at[i] - want[i]).norm() <= 0.75 * h[i]) continue;
+      const Vec2 a = L.page(it.anchors(static_cast<Eigen::Index>(i), 0),
+                            it.anchors(static_cast<Eigen::Index>(i), 1));
+      const Vec2 edge(std::clamp(a.x(), at[i].x() - 0.5 * w[i], at[i].x() + 0.5 * w[i]),
+                      std::clamp(a.y(), at[i].y() - 0.5 * h[i], at[i].y() + 0.5 * h[i]));
+      cairo_new_path(cr);
+      cairo_move_to(cr, edge.x(), edge.y());
+      cairo_line_to(cr, a.x(), a.y());
+      apply_line(cr, LineStyle{.color = it.style.color.with_alpha(0.6), .width = 0.7});
+      cairo_stroke(cr);
+    }
+    for (size_t i = 0; i < at.size(); ++i)
+      p.text(it.texts[i], at[i].x(), at[i].y(), 0.5, 0.5, size, it.style.color, it.style.bold, 0.0,
+             it.style.halo, it.style.halo_width);
+    return;
+  }
   Vec2 c = Vec2::Zero();
   for (Eigen::Index i = 0; i < it.anchors.rows(); ++i)
     c += L.page(it.anchors(i, 0), it.anchors(i, 1));

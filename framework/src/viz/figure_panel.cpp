@@ -279,6 +279,17 @@ Panel& Panel::image(const std::uint8_t* grey, int width, int height, int stride,
   d_->items.emplace_back(std::move(im));
   return *this;
 }
+Panel& Panel::name_labels(const Points2& anchors, const std::vector<std::string>& texts,
+                          const LabelStyle& style) {
+  if (static_cast<std::size_t>(anchors.rows()) != texts.size())
+    throw InputError("viz: name_labels: " + std::to_string(texts.size()) + " texts for " +
+                     std::to_string(anchors.rows()) + " anchors");
+  require_finite(anchors, "name_labels");
+  LabelsItem item{anchors, texts, style, 0.0, false};
+  item.avoid_overlap = true;
+  d_->items.emplace_back(std::move(item));
+  return *this;
+}
 Panel& Panel::text(const Vec2& at, std::string text, const LabelStyle& style) {
   Points2 a(1, 2);
   a.row(0) = at.transpose();

@@ -268,3 +268,54 @@ TEST_CASE("viz: every figure type saves as PNG and SVG", "[viz]") {
   CHECK(std::filesystem::file_size(dir.path() / "all.svg") > 1000);
   CHECK(no_tmp_left(dir.path()));
 }
+
+TEST_CASE("viz: group names at crowded anchors do not overlap and stay in the plot", "[viz]") {
+  fdaqc::test::TempDir dir("viz");
+  // No margins and no axes: the world square [0, 10]² is the whole 300 × 300 page (30 px per
+  // unit). Four names at one anchor and one near the left edge, where a centred text would stick
+  // out of the page.
+  viz::Figure fig({.width = 300, .height = 300, .margin = 0.0});
+  viz::Panel& p = fig.panel();
+  p.set_x_range(0, 10).set_y_range(0, 10);
+  Points2 anchors(5, 2);
+  anchors << 5, 5, 5, 5, 5.1, 5, 4.9, 5.05, 0.2, 2;
+  const std::vector<std::string> names{"Olea_Europaea", "Eucalyptus_Glaucescens", "Salix",
+                                       "Quercus_Rubra", "Liriodendron_Tulipifera"};
+  p.name_labels(anchors, names, {.font_size = 10.0});
+  const auto path = dir.path() / "names.svg";
+  fig.save(path);
+  const std::string svg = slurp(path);
+  struct Placed {
+    double x, y;
+    size_t length;
+  };
+  std::vector<Placed> placed;
+  for (const std::string& name : names) {
+    const auto end = svg.find(">" + name + "</text>");
+    REQUIRE(end != std::string::npos);
+    const auto start = svg.rfind("<text", end);
+    const std::string el = svg.substr(start, end - start);
+    const auto x_at = el.find(" x=\""), y_at = el.find(" y=\"");
+    REQUIRE(x_at != std::string::npos);
+    REQUIRE(y_at != std::string::npos);
+    placed.push_back({std::stod(el.substr(x_at + 4)), std::stod(el.substr(y_at + 4)), name.size()});
+  }
+  // Centred texts (text-anchor middle) of 10 px: rows at least one text height apart, or
+  // columns far enough apart for the shorter of the two names (≥ 4.5 px per character).
+  for (size_t a = 0; a < placed.size(); ++a)
+    for (size_t b = a + 1; b < placed.size(); ++b) {
+      INFO(names[a] << " at (" << placed[a].x << ", " << placed[a].y << "), " << names[b] << " at ("
+                    << placed[b].x << ", " << placed[b].y << ")");
+      const bool apart_vertically = std::abs(placed[a].y - placed[b].y) >= 10.0;
+      const bool apart_horizontally =
+          std::abs(placed[a].x - placed[b].x) >=
+          4.5 * 0.5 * static_cast<double>(placed[a].length + placed[b].length);
+      CHECK((apart_vertically || apart_horizontally));
+    }
+  // The name at the left edge starts inside the page: its centre is at least half its width in.
+  CHECK(placed[4].x >= 4.5 * 0.5 * static_cast<double>(names[4].size()));
+  for (const Placed& q : placed) {
+    CHECK(q.y > 0.0);
+    CHECK(q.y < 300.0);
+  }
+}

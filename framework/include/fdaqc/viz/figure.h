@@ -172,6 +172,11 @@ class Panel {
                const PixelToWorld& to_world, double alpha = 1.0);
   /// Text anchored (centred) at a world point.
   Panel& text(const Vec2& at, std::string text, const LabelStyle& style = {});
+  /// Names of groups, each centred just above its anchor and moved (up or down, then sideways)
+  /// where it would overlap a name placed before it or leave the plot area, so that neighbouring
+  /// groups keep readable names. Throws InputError for different counts or a non-finite anchor.
+  Panel& name_labels(const Points2& anchors, const std::vector<std::string>& texts,
+                     const LabelStyle& style = {});
 
   // ---- chart primitives ----
   /// A line through (x(i), y(i)), optionally with markers; NaN entries break the line.
