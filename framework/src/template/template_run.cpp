@@ -819,10 +819,12 @@ TemplateSummary run_template(const LoadedConfig& loaded, const ResolvedPipeline&
         Points2 pts(static_cast<Eigen::Index>(groups[g].members.size()), 2);
         for (size_t k = 0; k < groups[g].members.size(); ++k)
           pts.row(static_cast<Eigen::Index>(k)) = xy.row(groups[g].members[k]);
-        s.points(pts, viz::category_marker_style(code, viz::category_color(code), 8.0),
-                 groups[g].label);
+        s.points(pts, viz::category_marker_style(code, viz::category_color(code), 8.0));
       }
-      s.set_legend(viz::LegendPosition::OutsideRight);
+      // The label legend goes into the variance panel below (its upper right is empty once the
+      // curve has dropped): beside the scatter it took half of the cell's width and squeezed
+      // the PC1 axis.
+      s.set_legend(viz::LegendPosition::None);
       const double sd1 = std::sqrt(space.joint.variance(0)),
                    sd2 = std::sqrt(space.joint.variance(1));
       s.vline(-2 * sd1).vline(2 * sd1).hline(-2 * sd2).hline(2 * sd2);
@@ -854,6 +856,14 @@ TemplateSummary run_template(const LoadedConfig& loaded, const ResolvedPipeline&
         xs(a) = a + 1, ys(a) = 100 * space.joint.ratio(a);
       v.line(xs, ys, {.color = viz::colors::blue, .width = 2.0});
       v.points(Points2((Points2(xs.size(), 2) << xs, ys).finished()), {.size = 6});
+      v.add_legend_entry({"PC scores, by label", std::nullopt, std::nullopt, true});
+      for (size_t g = 0; g < groups.size(); ++g) {
+        const int code = label_codes[groups[g].members[0]];
+        v.add_legend_entry({groups[g].label, std::nullopt,
+                            viz::category_marker_style(code, viz::category_color(code), 8.0),
+                            false});
+      }
+      v.set_legend(viz::LegendPosition::TopRight);
       fig.colorbar(mu_scale, "|μ|", viz::Extend::Max);
       fig.save_formats(folder.file("figures/morphospace"), fc.formats);
     }

@@ -105,23 +105,41 @@ std::vector<Vec2> place_without_overlap(const std::vector<Vec2>& want, const std
 
 void draw_one(const Painter& p, const PanelLayout& L, const LabelsItem& it) {
   const double size = it.style.font_size > 0 ? it.style.font_size : p.tick_fs();
-  if (it.avoid_overlap) {
-    std::vector<Vec2> want;
-    std::vector<double> w, h;
-    for (Eigen::Index i = 0; i < it.anchors.rows(); ++i) {
-      const auto k = static_cast<size_t>(i);
-      w.push_back(p.width(it.texts[k], size, it.style.bold));
-      h.push_back(1.2 * size);
-      want.push_back(L.page(it.anchors(i, 0), it.anchors(i, 1)) - Vec2(0.0, 0.5 * h.back() + 6.0));
+  const auto n = static_cast<size_t>(it.anchors.rows());
+  std::vector<Vec2> anchor(n), want(n);
+  std::vector<double> w(n), h(n, 1.2 * size);
+  Vec2 c = Vec2::Zero();
+  for (size_t i = 0; i < n; ++i) {
+    anchor[i] = L.page(it.anchors(static_cast<Eigen::Index>(i), 0),
+                       it.anchors(static_cast<Eigen::Index>(i), 1));
+    c += anchor[i];
+    w[i] = p.width(it.texts[i], size, it.style.bold);
+  }
+  if (n > 0) c /= static_cast<double>(n);
+  for (size_t i = 0; i < n; ++i) {
+    want[i] = anchor[i];
+    if (it.avoid_overlap) {
+      want[i] -= Vec2(0.0, 0.5 * h[i] + 6.0);  // just above the anchor
+    } else if (it.radial) {
+      Vec2 dir = anchor[i] - c;
+      // Near the centroid (or a single label): up and to the right, as by hand.
+      dir = dir.norm() > 1e-6 ? dir.normalized() : Vec2(0.7071, -0.7071);
+      const double th = 0.72 * size;
+      const double reach =
+          it.clearance + 1.5 + 0.5 * (std::abs(dir.x()) * w[i] + std::abs(dir.y()) * th);
+      want[i] = anchor[i] + reach * dir;
     }
-    const std::vector<Vec2> at = place_without_overlap(want, w, h, L.plot);
-    // A name moved away from its spot gets a thin leader from its box to its anchor, so that
-    // it still points at its group.
+  }
+  // Group names and radial labels (landmark numbers, specimen ids) are kept apart: two
+  // neighbouring landmarks' numbers would otherwise read as one ("1" and "2" as "12"). A label
+  // moved away from its spot gets a thin leader from its box to its anchor.
+  const bool spread = it.avoid_overlap || it.radial;
+  const std::vector<Vec2> at = spread ? place_without_overlap(want, w, h, L.plot) : want;
+  if (spread) {
     cairo_t* cr = p.cr();
-    for (size_t i = 0; i < at.size(); ++i) {
+    for (size_t i = 0; i < n; ++i) {
       if ((at[i] - want[i]).norm() <= 0.75 * h[i]) continue;
-      const Vec2 a = L.page(it.anchors(static_cast<Eigen::Index>(i), 0),
-                            it.anchors(static_cast<Eigen::Index>(i), 1));
+      const Vec2& a = anchor[i];
       const Vec2 edge(std::clamp(a.x(), at[i].x() - 0.5 * w[i], at[i].x() + 0.5 * w[i]),
                       std::clamp(a.y(), at[i].y() - 0.5 * h[i], at[i].y() + 0.5 * h[i]));
       cairo_new_path(cr);
@@ -130,31 +148,10 @@ void draw_one(const Painter& p, const PanelLayout& L, const LabelsItem& it) {
       apply_line(cr, LineStyle{.color = it.style.color.with_alpha(0.6), .width = 0.7});
       cairo_stroke(cr);
     }
-    for (size_t i = 0; i < at.size(); ++i)
-      p.text(it.texts[i], at[i].x(), at[i].y(), 0.5, 0.5, size, it.style.color, it.style.bold, 0.0,
-             it.style.halo, it.style.halo_width);
-    return;
   }
-  Vec2 c = Vec2::Zero();
-  for (Eigen::Index i = 0; i < it.anchors.rows(); ++i)
-    c += L.page(it.anchors(i, 0), it.anchors(i, 1));
-  if (it.anchors.rows() > 0) c /= static_cast<double>(it.anchors.rows());
-  for (Eigen::Index i = 0; i < it.anchors.rows(); ++i) {
-    const Vec2 a = L.page(it.anchors(i, 0), it.anchors(i, 1));
-    Vec2 at = a;
-    if (it.radial) {
-      Vec2 dir = a - c;
-      // Near the centroid (or a single label): up and to the right, as by hand.
-      dir = dir.norm() > 1e-6 ? dir.normalized() : Vec2(0.7071, -0.7071);
-      const double tw = p.width(it.texts[i], size, it.style.bold);
-      const double th = 0.72 * size;
-      const double reach =
-          it.clearance + 1.5 + 0.5 * (std::abs(dir.x()) * tw + std::abs(dir.y()) * th);
-      at = a + reach * dir;
-    }
-    p.text(it.texts[i], at.x(), at.y(), 0.5, 0.5, size, it.style.color, it.style.bold, 0.0,
+  for (size_t i = 0; i < n; ++i)
+    p.text(it.texts[i], at[i].x(), at[i].y(), 0.5, 0.5, size, it.style.color, it.style.bold, 0.0,
            it.style.halo, it.style.halo_width);
-  }
 }
 
 void draw_one(const Painter& p, const PanelLayout& L, const SegmentsItem& it) {
