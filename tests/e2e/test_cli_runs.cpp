@@ -98,10 +98,13 @@ TEST_CASE("a non-empty run folder is refused without --resume or --force", "[e2e
 
 TEST_CASE("SIGINT stops an analysis cleanly and --resume finishes it", "[e2e][cli_runs]") {
   fdaqc::test::TempDir tmp("sigint");
-  const auto manifest = mpeg7_manifest(tmp.path(), 6);  // 30 ordered pairs
+  // 56 ordered pairs at 100 samples, ≈ 0.4 s of maps: the signal, sent once 3 pairs are
+  // journalled, must arrive while pairs are left even when the machine is busy (with 30 pairs
+  // at 64 samples, 0.1 s, a loaded machine let the run finish first).
+  const auto manifest = mpeg7_manifest(tmp.path(), 8);
   {
     std::ofstream cfg(tmp.path() / "run.yaml");
-    cfg << "task: analyze\ndataset: {manifest: " << manifest.string() << ", n_samples: 64}\n"
+    cfg << "task: analyze\ndataset: {manifest: " << manifest.string() << ", n_samples: 100}\n"
         << "analysis: {permutations: 0, figures: false, nested_loo: false}\n";
   }
   const auto out = tmp.path() / "run";
@@ -123,23 +126,23 @@ TEST_CASE("SIGINT stops an analysis cleanly and --resume finishes it", "[e2e][cl
   const std::string err = slurp(tmp.path() / "stderr");
   INFO(err);
   CHECK(std::stoi(slurp(tmp.path() / "rc")) == 130);
-  CHECK_THAT(err, Contains("interrupted by SIGINT after") && Contains("of 30 pairs") &&
+  CHECK_THAT(err, Contains("interrupted by SIGINT after") && Contains("of 56 pairs") &&
                       Contains("--resume"));
   CHECK_THAT(slurp(out / "provenance.json"), Contains("\"status\": \"interrupted\""));
   CHECK_THAT(slurp(out / "run.log"),
              Contains("interrupted by SIGINT") && Contains("run finished: interrupted"));
   const long kept = lines_of(journal) - 1;  // minus the header
   CHECK(kept >= 3);
-  CHECK(kept < 30);
+  CHECK(kept < 56);
   CHECK_FALSE(fs::exists(out / "pairs.csv"));  // no results from half a run
 
-  // Resuming computes only the rest, and the progress ends at 30/30 counting the kept pairs.
+  // Resuming computes only the rest, and the progress ends at 56/56 counting the kept pairs.
   const auto r =
       run_cli("analyze " + q(tmp.path() / "run.yaml") + " --threads 2 --resume --out " + q(out));
   INFO(r.output);
   REQUIRE(r.exit_code == 0);
-  CHECK_THAT(r.output, Contains("pairs: 30/30 (100%), " + std::to_string(kept) + " kept"));
-  CHECK(lines_of(out / "pairs.csv") == 31);
+  CHECK_THAT(r.output, Contains("pairs: 56/56 (100%), " + std::to_string(kept) + " kept"));
+  CHECK(lines_of(out / "pairs.csv") == 57);
   CHECK_THAT(slurp(out / "provenance.json"), Contains("\"status\": \"success\""));
 }
 
