@@ -2,9 +2,11 @@
 // pairs (half within-class) from data/fdasrsf_mpeg7_curves, scored against full_dp.
 // Usage: fdaqc_bench registration [--pairs P] [--sizes 200,400] [--skip-dp] [--skip-pairs]
 //        [--only NAME[,NAME...] [--params '{key: value}']] [--ref-params '{key: value}']
-//        [--repeat R] [--start-point]  (--params applies when --only names one registrar;
-//        --start-point adds the before/after tables of the continuous start point, --only
-//        selects its registrars too)
+//        [--repeat R] [--start-point] [--search-ablation [--shapes K]]
+//        (--params applies when --only names one registrar; --start-point adds the before/after
+//        tables of the continuous start point, --only selects its registrars too;
+//        --search-ablation times shift_sparse_dp with each stage of its seed search switched
+//        off or narrowed alone, on the K(K-1)/2 pairs of K Kew leaves, against its defaults)
 // full_dp (with --ref-params if given) always runs first: it is the reference. --repeat R
 // times each pair R times and keeps the minimum (less disturbed on a shared machine).
 // Run it on one core (taskset -c 0) for the figures in docs/benchmarks.md.
@@ -24,6 +26,7 @@
 #include "fdaqc/curve/dp.h"
 #include "fdaqc/curve/resample.h"
 #include "fdaqc/curve/srvf.h"
+#include "fdaqc/io/dataset.h"
 #include "plugins/register_builtin.h"
 
 #ifndef FDAQC_SOURCE_DIR
@@ -389,12 +392,73 @@ void bench_start_point(const std::vector<int>& sizes, int n_pairs, const std::st
   }
 }
 
+// shift_sparse_dp with one stage of its search (docs/registration.md) switched off or narrowed
+// at a time, on every pair of `shapes` Kew leaves (every (48/shapes)-th of the manifest, loaded
+// as configs/examples/kew_leaves_analysis.yaml does), N = 200: what each stage costs and what
+// dropping it loses. The defaults run first and last, so the table shows the timing noise too.
+void bench_search_ablation(int shapes) {
+  fdaqc::io::DatasetOptions loading;
+  loading.image.open_radius = 3;
+  const auto specimens = fdaqc::io::load_dataset(
+      std::string(FDAQC_SOURCE_DIR) + "/data/kew_leaves/manifest.csv", loading);
+  const int step = std::max<int>(1, static_cast<int>(specimens.size()) / std::max(2, shapes));
+  std::vector<fdaqc::SrvfCurve> curves;
+  for (std::size_t k = 0; k < specimens.size() && static_cast<int>(curves.size()) < shapes;
+       k += static_cast<std::size_t>(step))
+    curves.push_back(fdaqc::prepare_srvf_curve(specimens[k].outline, 200));
+  const auto& reg = fdaqc::builtin_registries().registrars;
+  const std::vector<std::string> variants = {"",
+                                             "{coarse_candidates: 0}",
+                                             "{climb_candidates: 1}",
+                                             "{climb_reach: 1}",
+                                             "{offset_screen: 4}",
+                                             "{offset_candidates: 0}",
+                                             "{final_rounds: 0}",
+                                             "{polish_offsets: []}",
+                                             "{coarse_factor: 8}",
+                                             "{rounds: 1}",
+                                             ""};
+  std::printf(
+      "\n### shift_sparse_dp search stages on %zu Kew leaves (%zu pairs), N = 200, one thread\n\n",
+      curves.size(), curves.size() * (curves.size() - 1) / 2);
+  std::printf(
+      "| registrar.params | ms/pair | mean Δd (rad) | max Δd (rad) | pairs worse |\n"
+      "|---|---:|---:|---:|---:|\n");
+  std::vector<double> reference;
+  for (const std::string& v : variants) {
+    auto r =
+        v.empty() ? reg.create("shift_sparse_dp") : reg.create("shift_sparse_dp", YAML::Load(v));
+    std::vector<double> d;
+    double ms = 0.0;
+    for (std::size_t a = 0; a < curves.size(); ++a)
+      for (std::size_t b = a + 1; b < curves.size(); ++b) {
+        const double t0 = Clock::now();
+        d.push_back(r->register_pair(curves[a], curves[b]).distance);
+        ms += ms_since(t0);
+      }
+    if (reference.empty()) reference = d;
+    double mean = 0.0, worst = 0.0;
+    int worse = 0;
+    for (std::size_t k = 0; k < d.size(); ++k) {
+      const double delta = d[k] - reference[k];
+      mean += delta;
+      worst = std::max(worst, delta);
+      if (delta > 1e-9) ++worse;
+    }
+    const double np = static_cast<double>(d.size());
+    std::printf("| %s | %.1f | %+.1e | %+.1e | %d |\n", v.empty() ? "(defaults)" : v.c_str(),
+                ms / np, mean / np, worst, worse);
+    std::fflush(stdout);
+  }
+}
+
 }  // namespace
 
 int bench_registration(int argc, char** argv) {
   int n_pairs = 120;
   std::vector<int> sizes{200, 400};
-  bool dp = true, pairs = true, start_point = false;
+  bool dp = true, pairs = true, start_point = false, search_ablation = false;
+  int ablation_shapes = 16;
   std::string only, params, ref_params;
   int repeat = 1;
   for (int i = 1; i < argc; ++i) {
@@ -417,6 +481,10 @@ int bench_registration(int argc, char** argv) {
       pairs = false;
     else if (a == "--start-point")
       start_point = true;
+    else if (a == "--search-ablation")
+      search_ablation = true;
+    else if (a == "--shapes" && i + 1 < argc)
+      ablation_shapes = std::max(2, std::stoi(argv[++i]));
     else {
       std::fprintf(stderr, "unknown option %s\n", a.c_str());
       return 1;
@@ -426,5 +494,6 @@ int bench_registration(int argc, char** argv) {
   if (dp) bench_dp();
   if (pairs) bench_pairs(n_pairs, sizes, only, params, ref_params, repeat);
   if (start_point) bench_start_point(sizes, n_pairs, only);
+  if (search_ablation) bench_search_ablation(ablation_shapes);
   return 0;
 }
