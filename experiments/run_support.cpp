@@ -22,22 +22,11 @@ std::vector<std::string>& command_line() {
   return line;
 }
 
-std::string command_line_assignment(const std::string& assignment) {
-  const auto eq = assignment.find('=');
-  if (eq == std::string::npos) return assignment;  // parse_run_config reports the error
-  const std::string key = assignment.substr(0, eq), value = assignment.substr(eq + 1);
-  if ((key != "dataset.manifest" && key != "template.compare") || value.empty()) return assignment;
-  const std::filesystem::path p(value);
-  if (p.is_absolute()) return assignment;
-  return key + "=" + (std::filesystem::current_path() / p).lexically_normal().string();
-}
-
 CLI::Option* add_set_option(CLI::App* cmd, std::vector<std::string>& sets,
                             const std::string& help) {
   return cmd->add_option("--set", sets, help + " (relative file paths: from the current folder)")
       ->take_all()
-      ->transform([](std::string assignment) { return command_line_assignment(assignment); }, "",
-                  "");
+      ->transform([](std::string assignment) { return user_override(assignment); }, "", "");
 }
 
 void add_run_options(CLI::App* cmd, RunRequest& request) {

@@ -41,14 +41,10 @@ void claim_run_folder(const std::filesystem::path& dir, bool resume, bool force)
 /// Adds --out, --set, --threads, --force to a subcommand.
 void add_run_options(CLI::App* cmd, RunRequest& request);
 
-/// Adds the repeatable `--set key.path=value` option to `cmd`. A relative path given on the
-/// command line for a key that names a file (`dataset.manifest`, `template.compare`) is made
-/// absolute against the current folder, as any path typed at a shell prompt is; paths inside a
-/// config file, and in the `set:` entries of an ablation, stay relative to that file.
+/// Adds the repeatable `--set key.path=value` option to `cmd`, each value passed through
+/// user_override() (run_config.h): a relative file path is read from the current folder.
 CLI::Option* add_set_option(CLI::App* cmd, std::vector<std::string>& sets, const std::string& help);
 
-/// The transformation add_set_option applies to one `--set` assignment (exposed for tests).
-std::string command_line_assignment(const std::string& assignment);
 /// Adds --resume and --shard.
 void add_pairwise_options(CLI::App* cmd, RunRequest& request);
 

@@ -54,8 +54,11 @@ struct ConfigRequest {
 };
 
 LoadedConfig load(const ConfigRequest& r) {
-  if (!r.path.empty()) return load_run_config(r.path, r.overrides);
-  return parse_run_config("", r.name, std::filesystem::current_path().string(), r.overrides);
+  // Keywords and set= are typed by the user: a relative file path in them is read from the
+  // current folder, as the CLI's --set (user_override).
+  const std::vector<std::string> overrides = user_overrides(r.overrides);
+  if (!r.path.empty()) return load_run_config(r.path, overrides);
+  return parse_run_config("", r.name, std::filesystem::current_path().string(), overrides);
 }
 
 py::object from_json(const nlohmann::json& j) {

@@ -86,3 +86,17 @@ def test_numpy_specimen_gives_the_loaded_specimens_numbers(pair):
 def test_resolved_config_fills_defaults():
     text = fdaqc.resolved_config(registrar="full_dp")
     assert "full_dp" in text and "n_samples: 200" in text
+
+
+def test_a_relative_manifest_keyword_is_read_from_the_current_folder(monkeypatch):
+    # As the CLI's --set: a file path typed by the user is relative to where they are, not to
+    # the config file (configs/experiments/data/... does not exist).
+    from conftest import ROOT
+    monkeypatch.chdir(ROOT)
+    text = fdaqc.resolved_config("configs/experiments/tiny_map.yaml",
+                                 dataset={"manifest": "data/mpeg7/manifest.csv"})
+    wanted = os.path.join(ROOT, "data", "mpeg7", "manifest.csv")
+    assert "manifest: " + wanted in text
+    # Inside the config file the same path is relative to the file.
+    text = fdaqc.resolved_config("configs/experiments/tiny_map.yaml")
+    assert "manifest: " + wanted in text

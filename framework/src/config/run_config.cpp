@@ -200,6 +200,23 @@ LoadedConfig load_run_config(const std::string& path, const std::vector<std::str
   return parse_run_config(buffer.str(), path, base, overrides);
 }
 
+std::string user_override(const std::string& assignment) {
+  const auto eq = assignment.find('=');
+  if (eq == std::string::npos) return assignment;  // parse_run_config reports the error
+  const std::string key = assignment.substr(0, eq), value = assignment.substr(eq + 1);
+  if ((key != "dataset.manifest" && key != "template.compare") || value.empty()) return assignment;
+  const std::filesystem::path p(value);
+  if (p.is_absolute()) return assignment;
+  return key + "=" + (std::filesystem::current_path() / p).lexically_normal().string();
+}
+
+std::vector<std::string> user_overrides(const std::vector<std::string>& assignments) {
+  std::vector<std::string> out;
+  out.reserve(assignments.size());
+  for (const std::string& a : assignments) out.push_back(user_override(a));
+  return out;
+}
+
 std::string resolve_path(const LoadedConfig& loaded, const std::string& path) {
   if (path.empty()) return path;
   std::filesystem::path p(path);

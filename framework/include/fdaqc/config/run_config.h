@@ -329,4 +329,12 @@ LoadedConfig parse_run_config(const std::string& yaml_text, const std::string& f
 /// Makes a config-relative path absolute (unchanged if already absolute or empty).
 std::string resolve_path(const LoadedConfig& loaded, const std::string& path);
 
+/// A `key.path=value` override as a user typed it (the CLI's `--set`, the Python package's
+/// keywords): a relative file path for a key that names a file (`dataset.manifest`,
+/// `template.compare`) is made absolute against the current folder, as any path typed at a
+/// prompt is; everything else is returned unchanged. Paths inside a config file, and in an
+/// ablation's `set:` entries, stay relative to that file (they do not pass through here).
+std::string user_override(const std::string& assignment);
+std::vector<std::string> user_overrides(const std::vector<std::string>& assignments);
+
 }  // namespace fdaqc
