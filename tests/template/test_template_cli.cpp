@@ -194,3 +194,47 @@ TEST_CASE("fdaqc template --resume reuses the journalled maps and writes the sam
   CHECK_THAT(changed.output, Catch::Contains("template.tolerance"));
   CHECK(file_text(out / "specimens.csv") == resumed_specimens);
 }
+
+TEST_CASE("fdaqc template stopped by SIGINT inside the Karcher mean resumes to the same files",
+          "[e2e][template][cli][slow]") {
+  // All 48 Kew leaves at 100 samples: a Karcher round takes ≈ 0.3–0.5 s, so the signal, sent
+  // once the first round is checkpointed (karcher.csv has its header and one row), arrives while
+  // the next round runs; the run stops after that round, inside the mean.
+  fdaqc::test::TempDir dir("template-karcher-sigint");
+  const std::string common =
+      "template " + fdaqc::test::source_path("configs/examples/kew_leaves_template.yaml").string() +
+      " --threads 2 --set dataset.n_samples=100 --set template.groups=[] "
+      "--set template.permutations=0 --set template.figures=false --out ";
+  const fs::path full = dir.path() / "full", cut = dir.path() / "cut";
+  const auto r = fdaqc::test::run_cli(common + full.string());
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  std::ostringstream script;
+  script << "set -m; " << FDAQC_CLI << " " << common << "'" << cut.string() << "' > '"
+         << (dir.path() / "stdout").string() << "' 2> '" << (dir.path() / "stderr").string()
+         << "' & pid=$!; "
+         << "for i in $(seq 1 2400); do n=$(cat '" << (cut / "karcher.csv").string()
+         << "' 2>/dev/null | wc -l); [ \"$n\" -ge 2 ] && break; sleep 0.02; done; "
+         << "kill -INT $pid; wait $pid; echo $? > '" << (dir.path() / "rc").string() << "'";
+  std::ofstream(dir.path() / "interrupt.sh") << script.str() << "\n";
+  REQUIRE(std::system(("bash '" + (dir.path() / "interrupt.sh").string() + "'").c_str()) == 0);
+  const std::string err = file_text(dir.path() / "stderr");
+  INFO(err);
+  CHECK(std::stoi(file_text(dir.path() / "rc")) == 130);
+  CHECK_THAT(
+      err, Catch::Contains("stopped during the Karcher mean after") && Catch::Contains("--resume"));
+  CHECK(fs::exists(cut / "karcher_state.csv"));
+  CHECK_FALSE(fs::exists(cut / "mean_outline.csv"));  // no results from half a run
+  const auto resumed = fdaqc::test::run_cli(common + cut.string() + " --resume");
+  INFO(resumed.output);
+  REQUIRE(resumed.exit_code == 0);
+  CHECK_THAT(file_text(cut / "run.log"),
+             Catch::Contains("resume: the Karcher mean continues from karcher_state.csv"));
+  for (const char* f : {"karcher.csv", "mean_outline.csv", "mu.csv", "scores.csv", "variance.csv",
+                        "d_template.csv", "statistics.csv"}) {
+    INFO(f);
+    CHECK(file_text(cut / f) == file_text(full / f));
+  }
+  CHECK(without_timing(file_text(cut / "specimens.csv")) ==
+        without_timing(file_text(full / "specimens.csv")));
+}
