@@ -203,11 +203,23 @@ LoadedConfig load_run_config(const std::string& path, const std::vector<std::str
 std::string user_override(const std::string& assignment) {
   const auto eq = assignment.find('=');
   if (eq == std::string::npos) return assignment;  // parse_run_config reports the error
-  const std::string key = assignment.substr(0, eq), value = assignment.substr(eq + 1);
-  if ((key != "dataset.manifest" && key != "template.compare") || value.empty()) return assignment;
-  const std::filesystem::path p(value);
-  if (p.is_absolute()) return assignment;
-  return key + "=" + (std::filesystem::current_path() / p).lexically_normal().string();
+  const std::string key = assignment.substr(0, eq);
+  if (key != "dataset.manifest" && key != "template.compare") return assignment;
+  // The value is YAML, as in every override: a quoted string (the Python package quotes them)
+  // is the path inside the quotes. Anything that is not a plain string is left for the strict
+  // reader to report.
+  std::string path;
+  try {
+    const YAML::Node value = YAML::Load(assignment.substr(eq + 1));
+    if (!value.IsScalar()) return assignment;
+    path = value.Scalar();
+  } catch (const YAML::Exception&) {
+    return assignment;
+  }
+  if (path.empty() || std::filesystem::path(path).is_absolute()) return assignment;
+  YAML::Emitter out;
+  out << YAML::DoubleQuoted << (std::filesystem::current_path() / path).lexically_normal().string();
+  return key + "=" + out.c_str();
 }
 
 std::vector<std::string> user_overrides(const std::vector<std::string>& assignments) {

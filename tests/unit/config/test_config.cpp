@@ -1,6 +1,7 @@
 // Strict YAML configs: unknown keys, wrong types, out-of-range values and unknown plugins are
 // errors that name file:line:col and the key path; --set overrides; resolved round trip.
 #include <catch2/catch.hpp>
+#include <filesystem>
 
 #include "fdaqc/config/run_config.h"
 #include "fdaqc/config/yaml_fields.h"
@@ -376,4 +377,28 @@ TEST_CASE("run config: the top level and the resolved config", "[config]") {
                           Catch::Matchers::Contains("n_samples: 300"));
   CHECK_THAT(written, !Catch::Matchers::Contains("--set") && !Catch::Matchers::Contains("!"));
   CHECK(loaded.config.registrar.type == "toy");
+}
+
+TEST_CASE("user overrides: relative file paths are read from the current folder", "[config]") {
+  const std::string here = std::filesystem::current_path().lexically_normal().string();
+  auto value_of = [](const std::string& assignment) {
+    return YAML::Load(assignment.substr(assignment.find('=') + 1)).Scalar();
+  };
+  // Plain and quoted (the Python package quotes what is not a bare word) relative paths.
+  CHECK(value_of(fdaqc::user_override("dataset.manifest=data/m.csv")) ==
+        (std::filesystem::path(here) / "data/m.csv").string());
+  CHECK(value_of(fdaqc::user_override("template.compare=\"runs/a b: c.csv\"")) ==
+        (std::filesystem::path(here) / "runs/a b: c.csv").string());
+  CHECK(value_of(fdaqc::user_override("dataset.manifest=./x/../m.csv")) ==
+        (std::filesystem::path(here) / "m.csv").string());
+  // Absolute paths, other keys, empty values and non-strings are left as they are.
+  CHECK(fdaqc::user_override("dataset.manifest=/abs/m.csv") == "dataset.manifest=/abs/m.csv");
+  CHECK(fdaqc::user_override("map.source=apple-1") == "map.source=apple-1");
+  CHECK(fdaqc::user_override("dataset.manifest=") == "dataset.manifest=");
+  CHECK(fdaqc::user_override("dataset.manifest=[a, b]") == "dataset.manifest=[a, b]");
+  CHECK(fdaqc::user_override("no assignment") == "no assignment");
+  // The result reads back through the strict reader as the absolute path.
+  const fdaqc::LoadedConfig c = fdaqc::parse_run_config(
+      "", "<test>", "/elsewhere", fdaqc::user_overrides({"dataset.manifest=\"a: b.csv\""}));
+  CHECK(c.config.dataset.manifest == (std::filesystem::path(here) / "a: b.csv").string());
 }
